@@ -1,0 +1,51 @@
+#pragma once
+// The one interface GJK needs: a convex set given by the support function of its core and a
+// margin, i.e. shape = core ⊕ ball(margin). Spheres (a point grown by its radius), capsules (a
+// segment grown by its radius) and STP-BVs (a ball polytope grown by r, METHOD.md §1) use the
+// margin; boxes and polytopes have margin 0. GJK runs on the cores, so the signed distance of two
+// shapes is the core distance minus both margins: exact also in overlaps shallower than the
+// margins, with witness points and a normal that stay continuous through contact.
+
+#include <Eigen/Core>
+
+namespace clearance::geometry {
+
+/// Warm-start state a shape may use between support queries (for an STP-BV, the last patch; for
+/// a polytope, the last vertex). Owned by the caller, one per shape side of a pair, so that shapes
+/// stay immutable and can be shared by many pairs and threads. -1 means "no hint".
+struct SupportHint {
+  int feature = -1;
+};
+
+/// A sphere that contains the shape (margin included), in the shape's frame. For broad phases.
+struct BoundingSphere {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+class ConvexShape {
+ public:
+  virtual ~ConvexShape() = default;
+
+  /// Support point of the core in direction `direction` (unit norm, shape frame): a point of the
+  /// core maximising direction·x. Must not allocate or throw. Ties may be broken arbitrarily.
+  virtual Eigen::Vector3d coreSupport(const Eigen::Vector3d& direction, SupportHint& hint) const = 0;
+
+  /// Radius (m) of the ball the core is grown by; >= 0.
+  virtual double margin() const = 0;
+
+  /// A sphere containing the whole shape, margin included.
+  virtual BoundingSphere boundingSphere() const = 0;
+
+  /// Support point of the whole shape (core + margin * direction).
+  Eigen::Vector3d support(const Eigen::Vector3d& direction, SupportHint& hint) const {
+    return coreSupport(direction, hint) + margin() * direction;
+  }
+
+ protected:
+  ConvexShape() = default;
+  ConvexShape(const ConvexShape&) = default;
+  ConvexShape& operator=(const ConvexShape&) = default;
+};
+
+}  // namespace clearance::geometry
