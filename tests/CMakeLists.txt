@@ -24,7 +24,7 @@ function(clearance_add_gtest name)
     target_link_libraries(${name} PRIVATE clearance_alloc_counter)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "CLEARANCE_CLI=$<TARGET_FILE:clearance>")
+    PROPERTIES ENVIRONMENT "CLEARANCE_CLI=${CMAKE_BINARY_DIR}/services/cli/clearance")
 endfunction()
 
 include(GoogleTest)
