@@ -59,6 +59,23 @@ std::vector<XmlJoint> readXmlJoints(const std::string& xml, const std::string& s
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw ModelError(source + ": no <robot> element; expected a URDF document");
+  // Collision geometries urdfdom does not know are dropped by it without failing the parse
+  // (Debian's urdfdom has no capsule): refuse them here, by name.
+  for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+    int index = 0;
+    for (auto* c = l->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision"), ++index) {
+      const tinyxml2::XMLElement* g = c->FirstChildElement("geometry");
+      const tinyxml2::XMLElement* shape = g ? g->FirstChildElement() : nullptr;
+      const std::string kind = shape ? shape->Name() : "";
+      if (kind != "box" && kind != "cylinder" && kind != "sphere" && kind != "mesh") {
+        std::ostringstream msg;
+        msg << source << ": link '" << (l->Attribute("name") ? l->Attribute("name") : "?") << "' collision #"
+            << index << " (line " << c->GetLineNum() << ") has geometry '" << (kind.empty() ? "(none)" : kind)
+            << "'; expected box, cylinder, sphere or mesh";
+        throw ModelError(msg.str());
+      }
+    }
+  }
   std::vector<XmlJoint> joints;
   for (auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
     XmlJoint j;
