@@ -76,10 +76,11 @@ std::vector<Eigen::Vector3d> loadMeshVertices(const std::string& path) {
   }
 
   Assimp::Importer importer;
-  // COLLADA: assimp 5.2 rotates a Z_UP or X_UP file into Y_UP by premultiplying the root node.
-  // Robot meshes are authored in the link frame whatever <up_axis> says (URDF consumers such as
-  // RViz and Gazebo ignore it), so keep the file's own frame. The <unit meter=...> scale is
-  // applied by assimp on the root node independently of this flag (checked by the tests).
+  // COLLADA: assimp 5.2 turns a Z_UP or X_UP file into Y_UP by composing a rotation into the root
+  // node transform. A robot's meshes are in their link frame whatever <up_axis> says (JVRC-1's
+  // convex hulls, built from the same Z_UP files, agree only without the rotation), so keep the
+  // file's own frame. The <unit meter=...> scale is applied by assimp on the root node whatever
+  // this flag says (checked by the tests), so it is not applied here again.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // A file with bones but no mesh would otherwise get a synthetic skeleton mesh whose vertices
   // are not geometry.
