@@ -7,3 +7,6 @@ if(CLEARANCE_PROXIMITY_SOURCES)
   target_link_libraries(clearance_proximity PUBLIC clearance_model clearance_geometry Eigen3::Eigen
     PRIVATE yaml-cpp PkgConfig::TINYXML2 clearance_warnings)
 endif()
+if(TARGET clearance_proximity)
+  target_compile_definitions(clearance_proximity PRIVATE CLEARANCE_DEFAULT_SHARED="${CLEARANCE_DEFAULT_SHARED}")
+endif()

@@ -1,0 +1,114 @@
+#include "clearance/proximity/collision_bodies.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <set>
+
+#include "clearance/geometry/sch_io.hpp"
+#include "clearance/proximity/error.hpp"
+
+namespace clearance::proximity {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Fnv1a {
+  std::uint64_t h = 14695981039346656037ull;
+  void add(const void* data, size_t size) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) {
+      h ^= p[i];
+      h *= 1099511628211ull;
+    }
+  }
+};
+
+std::shared_ptr<const geometry::StpBv> readCached(const std::string& file) {
+  if (!fs::exists(file)) return nullptr;
+  try {
+    return std::make_shared<const geometry::StpBv>(geometry::readStpBvText(file));
+  } catch (const std::exception&) {
+    return nullptr;  // a damaged entry is rebuilt and overwritten
+  }
+}
+
+void writeCached(const geometry::StpBv& volume, const std::string& dir, const std::string& file) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return;  // an unwritable cache only costs start-up time
+  // Write then rename, so that a concurrent reader never sees half a file.
+  const std::string tmp = file + ".tmp" + std::to_string(std::random_device{}());
+  try {
+    geometry::writeStpBvText(volume, tmp);
+    fs::rename(tmp, file, ec);
+  } catch (const std::exception&) {
+  }
+  fs::remove(tmp, ec);
+}
+
+}  // namespace
+
+std::string stpbvCacheKey(const std::vector<Eigen::Vector3d>& points, const Radii& radii) {
+  Fnv1a f;
+  f.add(kStpBvCacheVersion, std::strlen(kStpBvCacheVersion));
+  for (const auto& p : points) f.add(p.data(), 3 * sizeof(double));
+  f.add(&radii.r, sizeof radii.r);
+  f.add(&radii.R, sizeof radii.R);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
+}
+
+std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& robot,
+                                                const ProximityConfig& config, BodyBuildStats* stats) {
+  const auto start = std::chrono::steady_clock::now();
+  std::set<std::string> links;
+  for (const auto& b : robot.bodies) links.insert(b.link);
+  for (const auto& [link, radii] : config.overrides)
+    if (!links.count(link))
+      throw ConfigError("proximity.overrides." + link + ": no body of that name (links with collision geometry only)");
+
+  std::vector<CollisionBody> bodies;
+  BodyBuildStats local;
+  for (const auto& geometry : robot.bodies) {
+    CollisionBody body;
+    body.link = geometry.link;
+    body.link_index = geometry.link_index;
+    const auto it = config.overrides.find(geometry.link);
+    const Radii requested = it != config.overrides.end() ? it->second : config.radii;
+    const std::string file = config.cache_dir.empty()
+                                 ? ""
+                                 : (fs::path(config.cache_dir) / (geometry.link + "-" + stpbvCacheKey(geometry.points, requested) + ".txt")).string();
+    if (!file.empty()) body.volume = readCached(file);
+    if (body.volume) {
+      body.from_cache = true;
+      ++local.from_cache;
+    } else {
+      geometry::StpBvOptions options;
+      options.r = requested.r;
+      options.R = requested.R;
+      geometry::StpBvBuildReport report;
+      try {
+        body.volume = std::make_shared<const geometry::StpBv>(geometry::buildStpBv(geometry.points, options, &report));
+      } catch (const std::exception& e) {
+        throw ConfigError("body '" + geometry.link + "': cannot build its STP-BV: " + e.what());
+      }
+      body.note = report.note;
+      ++local.built;
+      if (!file.empty()) writeCached(*body.volume, config.cache_dir, file);
+    }
+    body.radii = Radii{body.volume->smallRadius(), body.volume->bigRadius()};
+    if (body.radii.R != requested.R && body.note.empty())
+      body.note = "R enlarged from " + std::to_string(requested.R) + " to " + std::to_string(body.radii.R);
+    body.bound = body.volume->boundingSphere();
+    bodies.push_back(std::move(body));
+  }
+  local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (stats) *stats = local;
+  return bodies;
+}
+
+}  // namespace clearance::proximity
