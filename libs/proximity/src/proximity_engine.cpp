@@ -59,7 +59,6 @@ void evaluatePair(const ProximityModel& model, const model::Model& robot, const 
   geometry::DistanceSettings ds = s.distance;
   ds.early_exit_distance = s.monitoring_distance;
   const geometry::DistanceResult r = geometry::computeDistance(a, pose_a, b, pose_b, cache, ds);
-  ++data.exact_queries;
   out.distance = r.distance;
   out.status = r.status;
   if (r.status == geometry::DistanceStatus::EarlyExit) {
@@ -69,6 +68,7 @@ void evaluatePair(const ProximityModel& model, const model::Model& robot, const 
     return;
   }
   out.exact = true;
+  ++data.exact_queries;
   out.point_a = r.point_a;
   out.point_b = r.point_b;
   out.normal = r.normal;

@@ -74,8 +74,10 @@ struct ProximityData {
   std::vector<geometry::DistanceCache> obstacle_caches;  ///< [slot * nbodies + body]
   std::vector<std::uint64_t> obstacle_generation;        ///< per slot, to reset caches
 
-  int exact_queries = 0;  ///< this cycle
-  int culled_pairs = 0;   ///< this cycle
+  /// This cycle: pairs with an exact result, and pairs reported far (by the bounding spheres, or
+  /// by GJK's early exit once its lower bound passed the monitoring distance).
+  int exact_queries = 0;
+  int culled_pairs = 0;
   double min_distance = 0.0;
 };
 

@@ -1,0 +1,4 @@
+clearance_add_gtest(clearance_proximity_test SOURCES proximity_test.cpp LIBS clearance_proximity)
+clearance_add_gtest(clearance_gradient_test SOURCES gradient_test.cpp LIBS clearance_proximity)
+clearance_add_gtest(clearance_proximity_alloc_test SOURCES proximity_alloc_test.cpp
+  LIBS clearance_proximity ALLOC_COUNTER)
