@@ -1,0 +1,125 @@
+#pragma once
+// Signed distance between two convex shapes given by core support functions and margins
+// (convex_shape.hpp), with witness points and a normal. The narrow phase of the proximity engine.
+//
+// Method.
+//  * GJK on the cores, in the frame of shape a (so only b's support directions and points are
+//    transformed). The sub-algorithm that finds the point of the current simplex closest to the
+//    origin is the signed-volumes method (Montanari, Petrinic, Barbieri, ACM TOG 2017): barycentric
+//    coordinates from signed volumes/areas, triangles projected on the coordinate plane where
+//    their area is largest, so that nearly flat simplices keep meaningful signs.
+//  * signed distance = core distance - margin_a - margin_b. When the cores are separated this is
+//    exact for any overlap of the grown shapes up to the margins (shallow penetration), and the
+//    witness points and the normal move continuously through contact (METHOD.md §1).
+//  * When the cores themselves overlap (or touch within `touching_tolerance`), the core
+//    penetration depth comes from EPA (expanding polytope) on the Minkowski difference of the
+//    cores, seeded with GJK's final simplex. Its normal is the outward normal of the face of the
+//    polytope nearest the origin; at contact that face is the one GJK's closest point lies on,
+//    so the normal is continuous through contact. A Minkowski difference without volume (crossing
+//    segments, coincident points: capsule/capsule, sphere/sphere cores) has zero core depth in a
+//    direction it has no extent in, and that direction is the normal.
+//  * Warm start (DistanceCache): the previous normal is the first search direction and the support
+//    hints resume the previous support features, so a query on a smooth trajectory usually
+//    converges in 1-3 iterations.
+//
+// Conventions. Everything the caller sees is in the world frame, metres. `normal` is a unit
+// vector such that translating shape a along +normal increases the signed distance (it points
+// from b toward a); point_a - point_b = distance * normal in every case, separated or not.
+//
+// Guarantees. computeDistance never throws, never allocates (the simplex and the EPA polytope
+// live in fixed-size arrays on the stack, caps below), always returns within the iteration caps,
+// and never returns NaN for finite poses. distance(a, b) equals distance(b, a) to the tolerances,
+// with opposite normals and swapped points.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <limits>
+
+#include "clearance/geometry/convex_shape.hpp"
+
+namespace clearance::geometry {
+
+/// Tolerances and caps. Defaults suit a 200 Hz proximity cycle; gradient checks against finite
+/// differences want tighter tolerances (for example relative 1e-12, absolute 1e-13).
+struct DistanceSettings {
+  /// GJK stops when the duality gap of the core distance, |v| - v·w/|v| (upper bound minus lower
+  /// bound, v the current closest point and w the new support point), is at most
+  /// max(absolute_tolerance, relative_tolerance * |v|).
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-9;  ///< m
+  /// GJK iteration cap (one iteration = one support query of each shape). Reaching it returns the
+  /// current estimate, an upper bound of the distance, with status IterationCap.
+  int max_iterations = 64;
+  /// Core distance (m) at or below which the cores are taken to touch: the depth and normal then
+  /// come from EPA, since v/|v| carries no direction any more.
+  double touching_tolerance = 1e-10;
+  /// EPA stops when the support in the nearest face's normal lies within
+  /// max(epa_absolute_tolerance, epa_relative_tolerance * depth) of that face's plane.
+  double epa_relative_tolerance = 1e-6;
+  double epa_absolute_tolerance = 1e-9;  ///< m
+  /// EPA iteration cap (one iteration = one new polytope vertex); at most kEpaMaxVertices - 4.
+  int epa_max_iterations = 100;
+  /// Once a lower bound of the signed distance exceeds this (m), stop early: `distance` is then
+  /// that lower bound (status EarlyExit). For broad phases that only need "far beyond α".
+  double early_exit_distance = std::numeric_limits<double>::infinity();
+};
+
+/// Capacity of the EPA polytope (vertices). Faces of a closed triangulated polytope number at most
+/// twice the vertices.
+inline constexpr int kEpaMaxVertices = 128;
+
+/// Warm-start state of one pair, carried from one query to the next by the caller. Tied to the
+/// order (a, b) of the pair: use one cache per ordered pair.
+struct DistanceCache {
+  /// Unit normal of the last result in the frame of shape a (from b toward a).
+  Eigen::Vector3d last_direction = Eigen::Vector3d::UnitX();
+  SupportHint hint_a;
+  SupportHint hint_b;
+  /// The last query's final simplex as pairs of core points, a's in a's frame and b's in b's
+  /// frame. They are points of the cores whatever the new poses, so the next query starts from
+  /// the simplex placed at the new poses: when the closest features have not changed, one support
+  /// query confirms it.
+  std::array<Eigen::Vector3d, 4> simplex_a;
+  std::array<Eigen::Vector3d, 4> simplex_b;
+  int simplex_size = 0;
+  /// False until a query has filled the cache; a cold query starts from the centre direction.
+  bool valid = false;
+
+  void reset() {
+    last_direction = Eigen::Vector3d::UnitX();
+    hint_a = SupportHint{};
+    hint_b = SupportHint{};
+    simplex_size = 0;
+    valid = false;
+  }
+};
+
+enum class DistanceStatus {
+  Separated,        ///< converged; the shapes are apart (distance > 0)
+  Overlapping,      ///< converged; the shapes overlap within their margins, cores apart (exact)
+  DeepPenetration,  ///< converged; the cores overlap, depth from EPA (distance < 0)
+  IterationCap,     ///< GJK hit max_iterations: distance is an upper bound (best estimate)
+  EpaCapReached,    ///< EPA hit its iteration or vertex cap: |distance| is a lower bound of depth
+  Degenerate,       ///< EPA could not grow a valid polytope (numerically flat): best estimate
+  EarlyExit,        ///< distance is a lower bound above settings.early_exit_distance
+  InvalidInput,     ///< a pose is not finite: distance 0 and unit-x normal, meaningless
+};
+
+const char* toString(DistanceStatus status);
+
+struct DistanceResult {
+  double distance = 0.0;  ///< signed, m: > 0 apart, < 0 penetration depth
+  Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  ///< world, on a's surface
+  Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  ///< world, on b's surface
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< world, unit, from b toward a
+  int iterations = 0;                                 ///< GJK plus EPA iterations
+  DistanceStatus status = DistanceStatus::Separated;
+};
+
+/// Signed distance of shape a at pose_a and shape b at pose_b (shape frames to world). Updates
+/// `cache` for the next query of the same pair. See the top of this file.
+DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& pose_a,
+                               const ConvexShape& b, const Eigen::Isometry3d& pose_b,
+                               DistanceCache& cache, const DistanceSettings& settings = {});
+
+}  // namespace clearance::geometry

@@ -1,0 +1,69 @@
+#pragma once
+// Builds the STP-BV of a point set (METHOD.md §1): the ball hull of radius rho = R - r of the
+// points, grown by r. qhull gives the candidate vertices; the ball-hull faces are found by
+// gift-wrapping (rolling a rho-ball over the points from face to face around each edge); the
+// patches and their region limits follow from the faces.
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "clearance/geometry/stpbv.hpp"
+
+namespace clearance::geometry {
+
+struct StpBvOptions {
+  double r = 0.005;  ///< small radius (m), > 0
+  double R = 1.0;    ///< big radius (m), > r
+  /// When the body is too large for R (see buildStpBv), use a larger R instead of failing.
+  bool allow_larger_R = true;
+};
+
+struct StpBvBuildReport {
+  double R_requested = 0.0;
+  double R_used = 0.0;
+  bool R_enlarged = false;
+  int hull_vertices = 0;     ///< convex-hull vertices (the candidates)
+  int dropped_vertices = 0;  ///< hull vertices inside the ball hull of the others (no patch)
+  int faces = 0;             ///< ball-hull faces, co-spherical triangles merged
+  int merged_faces = 0;      ///< faces with 4 or more co-spherical vertices
+  int small_spheres = 0;
+  int big_spheres = 0;  ///< big-sphere triangles (a merged face counts its triangles)
+  int real_tori = 0;
+  int degenerate_tori = 0;  ///< diagonals inside merged faces (written with isReal = 0)
+  double enclosing_radius = 0.0;  ///< smallest enclosing sphere of the points (m)
+  std::string note;               ///< what was special (degenerate input, R enlarged, ...)
+};
+
+/// A point is on a face's sphere (co-spherical: one merged face) when its distance to the centre
+/// is at least rho (1 - tolerance). The builder tries these relative tolerances in turn, moving on
+/// when the faces found do not close up (points co-spherical to about the tolerance itself can be
+/// judged differently from two faces). 1e-10 separates the two cases met in practice: exactly
+/// co-spherical points computed in double precision (box sides, cylinder caps: 1e-16) are merged,
+/// float-rounded mesh vertices (about 1e-9 off a sphere) stay distinct, thin but exact, faces. A
+/// point misjudged by the tolerance moves the surface by about tolerance x rho.
+inline constexpr std::array<double, 3> kBallHullToleranceLadder{1e-10, 1e-12, 1e-8};
+
+/// The body is too large for R when its smallest enclosing radius reaches this fraction of
+/// rho = R - r: near rho the ball hull tends to a sphere of radius rho (faces become hemispheres)
+/// and the gift-wrapping becomes ill-conditioned.
+inline constexpr double kMaxEnclosingRadiusFraction = 0.95;
+
+/// A body too large for R gets R := r + kEnlargedRhoFactor × (smallest enclosing radius).
+inline constexpr double kEnlargedRhoFactor = 1.5;
+
+/// The STP-BV description (file layout) of `points` (body frame, m). Validates r > 0, R > r,
+/// at least one point, finite coordinates (GeometryError otherwise). Degenerate input is handled
+/// explicitly: one point gives a sphere of radius r; two points (or collinear points) a spindle
+/// (two small spheres and two half tori); coplanar points a lens-like volume with faces on both
+/// sides.
+StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& points,
+                                       const StpBvOptions& options,
+                                       StpBvBuildReport* report = nullptr);
+
+/// buildStpBvDescription, then the runtime patches.
+StpBv buildStpBv(const std::vector<Eigen::Vector3d>& points, const StpBvOptions& options,
+                 StpBvBuildReport* report = nullptr);
+
+}  // namespace clearance::geometry

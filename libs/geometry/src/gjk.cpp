@@ -1,0 +1,388 @@
+// GJK distance on the cores of two convex shapes, with the signed-volumes sub-algorithm, and the
+// core-margin composition of the signed distance. EPA for overlapping cores is in epa.cpp. See
+// distance.hpp for the method and the conventions.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "clearance/geometry/distance.hpp"
+#include "minkowski.hpp"
+
+namespace clearance::geometry {
+namespace detail {
+namespace {
+
+using Eigen::Vector3d;
+
+// A triangle whose sine of angle at its first vertex is below this is treated as a segment, and a
+// tetrahedron whose volume is below this fraction of the product of its edge lengths as flat:
+// their signed areas/volumes are rounding noise and their signs carry no information.
+constexpr double kFlatTriangleSineSquared = 1e-20;
+constexpr double kFlatTetrahedronRatio = 1e-12;
+
+// Strictly the same sign; a zero is never "the same" so that the boundary cases go to the
+// lower-dimensional sub-simplex, whose answer is then exact.
+inline bool sameSign(double a, double b) { return (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0); }
+
+/// A sub-simplex of the current simplex (indices into it), with the barycentric coordinates of
+/// its point closest to the origin and that point's squared norm.
+struct SubSimplex {
+  int count = 0;
+  std::array<int, 4> index{};
+  std::array<double, 4> lambda{};
+  double distance_squared = 0.0;
+};
+
+SubSimplex vertexOnly(const Vector3d* w, int i) {
+  SubSimplex s;
+  s.count = 1;
+  s.index[0] = i;
+  s.lambda[0] = 1.0;
+  s.distance_squared = w[i].squaredNorm();
+  return s;
+}
+
+SubSimplex closestOnSegment(const Vector3d* w, int i, int j) {
+  const Vector3d edge = w[j] - w[i];
+  const double edge_squared = edge.squaredNorm();
+  if (!(edge_squared > 0.0)) return vertexOnly(w, i);
+  const double t = -w[i].dot(edge) / edge_squared;
+  if (t <= 0.0) return vertexOnly(w, i);
+  if (t >= 1.0) return vertexOnly(w, j);
+  SubSimplex s;
+  s.count = 2;
+  s.index[0] = i;
+  s.index[1] = j;
+  s.lambda[0] = 1.0 - t;
+  s.lambda[1] = t;
+  s.distance_squared = (s.lambda[0] * w[i] + s.lambda[1] * w[j]).squaredNorm();
+  return s;
+}
+
+inline void keepCloser(SubSimplex& best, const SubSimplex& candidate) {
+  if (best.count == 0 || candidate.distance_squared < best.distance_squared) best = candidate;
+}
+
+SubSimplex closestOnTriangle(const Vector3d* w, int i, int j, int k) {
+  const Vector3d e1 = w[j] - w[i];
+  const Vector3d e2 = w[k] - w[i];
+  const Vector3d n = e1.cross(e2);
+  const double n_squared = n.squaredNorm();
+  SubSimplex best;
+  if (!(n_squared > kFlatTriangleSineSquared * e1.squaredNorm() * e2.squaredNorm())) {
+    keepCloser(best, closestOnSegment(w, i, j));
+    keepCloser(best, closestOnSegment(w, j, k));
+    keepCloser(best, closestOnSegment(w, i, k));
+    return best;
+  }
+  // Project the origin on the plane, then compare signed areas on the coordinate plane where the
+  // triangle's projection is largest (signed volumes, Montanari et al. 2017).
+  const Vector3d origin_projection = (w[i].dot(n) / n_squared) * n;
+  int axis = 0;
+  n.cwiseAbs().maxCoeff(&axis);
+  const int x = (axis + 1) % 3;
+  const int y = (axis + 2) % 3;
+  auto area = [x, y](const Vector3d& p, const Vector3d& q, const Vector3d& r) {
+    return (q[x] - p[x]) * (r[y] - p[y]) - (q[y] - p[y]) * (r[x] - p[x]);
+  };
+  const double total = n[axis];  // = area(w[i], w[j], w[k]) by construction
+  const double area_i = area(origin_projection, w[j], w[k]);
+  const double area_j = area(w[i], origin_projection, w[k]);
+  const double area_k = area(w[i], w[j], origin_projection);
+  const bool inside_i = sameSign(total, area_i);
+  const bool inside_j = sameSign(total, area_j);
+  const bool inside_k = sameSign(total, area_k);
+  if (inside_i && inside_j && inside_k) {
+    best.count = 3;
+    best.index = {i, j, k, 0};
+    best.lambda = {area_i / total, area_j / total, area_k / total, 0.0};
+    best.distance_squared =
+        (best.lambda[0] * w[i] + best.lambda[1] * w[j] + best.lambda[2] * w[k]).squaredNorm();
+    return best;
+  }
+  // Beyond an edge: the answer is on one of the edges facing the origin.
+  if (!inside_i) keepCloser(best, closestOnSegment(w, j, k));
+  if (!inside_j) keepCloser(best, closestOnSegment(w, i, k));
+  if (!inside_k) keepCloser(best, closestOnSegment(w, i, j));
+  return best;
+}
+
+inline double signedVolume(const Vector3d& p, const Vector3d& q, const Vector3d& r,
+                           const Vector3d& s) {
+  return (q - p).dot((r - p).cross(s - p));
+}
+
+SubSimplex closestOnTetrahedron(const Vector3d* w) {
+  const Vector3d zero = Vector3d::Zero();
+  const double total = signedVolume(w[0], w[1], w[2], w[3]);
+  // Volumes with the origin in place of each vertex: the unnormalised barycentric coordinates.
+  const std::array<double, 4> partial = {
+      signedVolume(zero, w[1], w[2], w[3]), signedVolume(w[0], zero, w[2], w[3]),
+      signedVolume(w[0], w[1], zero, w[3]), signedVolume(w[0], w[1], w[2], zero)};
+  const double scale = (w[1] - w[0]).norm() * (w[2] - w[0]).norm() * (w[3] - w[0]).norm();
+  const bool flat = !(std::abs(total) > kFlatTetrahedronRatio * scale);
+  SubSimplex best;
+  if (!flat && sameSign(total, partial[0]) && sameSign(total, partial[1]) &&
+      sameSign(total, partial[2]) && sameSign(total, partial[3])) {
+    best.count = 4;
+    best.index = {0, 1, 2, 3};
+    for (int f = 0; f < 4; ++f) best.lambda[f] = partial[f] / total;
+    best.distance_squared = 0.0;
+    return best;
+  }
+  static constexpr int kFacet[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  for (int f = 0; f < 4; ++f)
+    if (flat || !sameSign(total, partial[f]))
+      keepCloser(best, closestOnTriangle(w, kFacet[f][0], kFacet[f][1], kFacet[f][2]));
+  return best;
+}
+
+/// The point of `in`'s convex hull closest to the origin: writes the smallest sub-simplex holding
+/// it to `out` (with barycentric coordinates) and returns the point.
+Vector3d reduceSimplex(const Simplex& in, Simplex& out) {
+  std::array<Vector3d, 4> w;
+  for (int i = 0; i < in.size; ++i) w[i] = in.vertex[i].w;
+  SubSimplex sub;
+  switch (in.size) {
+    case 1:
+      sub = vertexOnly(w.data(), 0);
+      break;
+    case 2:
+      sub = closestOnSegment(w.data(), 0, 1);
+      break;
+    case 3:
+      sub = closestOnTriangle(w.data(), 0, 1, 2);
+      break;
+    default:
+      sub = closestOnTetrahedron(w.data());
+      break;
+  }
+  out.size = sub.count;
+  Vector3d closest = Vector3d::Zero();
+  for (int i = 0; i < sub.count; ++i) {
+    out.vertex[i] = in.vertex[sub.index[i]];
+    out.lambda[i] = sub.lambda[i];
+    closest += sub.lambda[i] * w[sub.index[i]];
+  }
+  return closest;
+}
+
+}  // namespace
+
+GjkOutcome runGjk(CoreDifference& difference, const DistanceCache& cache,
+                  const Vector3d& initial_normal, double margin_sum,
+                  const DistanceSettings& settings) {
+  // Two simplex buffers: a step that makes no progress falls back to the previous one.
+  std::array<Simplex, 2> buffers;
+  int current = 0;
+  GjkOutcome outcome;
+  Simplex* simplex = &buffers[current];
+  Vector3d v;
+  int iterations = 0;
+  const double touching_squared = settings.touching_tolerance * settings.touching_tolerance;
+
+  if (cache.valid && cache.simplex_size > 0 && cache.simplex_size <= 4) {
+    // Last query's simplex at the new poses: still points of A - B, usually still the closest
+    // features. It costs no support query.
+    Simplex placed;
+    placed.size = cache.simplex_size;
+    for (int i = 0; i < placed.size; ++i)
+      difference.place(cache.simplex_a[i], cache.simplex_b[i], placed.vertex[i]);
+    v = reduceSimplex(placed, *simplex);
+    if (!v.allFinite()) {
+      simplex->size = 0;
+    } else if (simplex->size == 4) {
+      outcome.kind = GjkOutcome::Kind::Overlap;
+      outcome.simplex = *simplex;
+      outcome.closest = v;
+      return outcome;
+    }
+  }
+  if (simplex->size == 0) {
+    // The closest point v of A - B points from b toward a: the first search goes along -normal.
+    simplex->size = 1;
+    simplex->lambda[0] = 1.0;
+    difference.support(-initial_normal, simplex->vertex[0]);
+    v = simplex->vertex[0].w;
+    iterations = 1;
+  }
+
+  auto finish = [&](GjkOutcome::Kind kind) {
+    outcome.kind = kind;
+    outcome.simplex = *simplex;
+    outcome.closest = v;
+    outcome.iterations = iterations;
+    return outcome;
+  };
+
+  while (true) {
+    const double v_squared = v.squaredNorm();
+    if (v_squared <= touching_squared) return finish(GjkOutcome::Kind::Overlap);
+    if (iterations >= settings.max_iterations) return finish(GjkOutcome::Kind::IterationCap);
+    const double v_norm = std::sqrt(v_squared);
+    SupportVertex w;
+    difference.support(-v / v_norm, w);
+    ++iterations;
+    const double v_dot_w = v.dot(w.w);
+
+    // v·w/|v| is a lower bound of the core distance (every point x of A - B has v·x >= v·w).
+    if (v_dot_w > v_norm * (settings.early_exit_distance + margin_sum)) {
+      outcome.lower_bound = v_dot_w / v_norm;
+      return finish(GjkOutcome::Kind::EarlyExit);
+    }
+    // Duality gap |v| - v·w/|v|, multiplied by |v| to save a division.
+    const double gap_times_norm = v_squared - v_dot_w;
+    if (gap_times_norm <=
+        std::max(settings.absolute_tolerance * v_norm, settings.relative_tolerance * v_squared))
+      return finish(GjkOutcome::Kind::Separated);
+    // A support point already in the simplex cannot improve it (exact for polytopes, whose
+    // supports are vertices): v is as close as it gets.
+    bool repeated = false;
+    for (int i = 0; i < simplex->size; ++i) repeated = repeated || (simplex->vertex[i].w == w.w);
+    if (repeated) return finish(GjkOutcome::Kind::Separated);
+
+    simplex->vertex[simplex->size] = w;
+    ++simplex->size;
+    Simplex* next = &buffers[1 - current];
+    const Vector3d v_next = reduceSimplex(*simplex, *next);
+    --simplex->size;  // keep the previous simplex intact in case of a stall
+    if (next->size == 4) {
+      current = 1 - current;
+      simplex = next;
+      v = v_next;
+      return finish(GjkOutcome::Kind::Overlap);  // the origin is inside the tetrahedron
+    }
+    if (!(v_next.squaredNorm() < v_squared)) {
+      // No progress: rounding has taken over. A non-positive lower bound means the origin is
+      // (numerically) in A - B.
+      return finish(v_dot_w <= 0.0 ? GjkOutcome::Kind::Overlap : GjkOutcome::Kind::Separated);
+    }
+    current = 1 - current;
+    simplex = next;
+    v = v_next;
+  }
+}
+
+void witnessPoints(const Simplex& simplex, Vector3d& point_a, Vector3d& point_b) {
+  point_a.setZero();
+  point_b.setZero();
+  for (int i = 0; i < simplex.size; ++i) {
+    point_a += simplex.lambda[i] * simplex.vertex[i].a;
+    point_b += simplex.lambda[i] * simplex.vertex[i].b;
+  }
+}
+
+}  // namespace detail
+
+const char* toString(DistanceStatus status) {
+  switch (status) {
+    case DistanceStatus::Separated:
+      return "separated";
+    case DistanceStatus::Overlapping:
+      return "overlapping";
+    case DistanceStatus::DeepPenetration:
+      return "deep_penetration";
+    case DistanceStatus::IterationCap:
+      return "iteration_cap";
+    case DistanceStatus::EpaCapReached:
+      return "epa_cap_reached";
+    case DistanceStatus::Degenerate:
+      return "degenerate";
+    case DistanceStatus::EarlyExit:
+      return "early_exit";
+    case DistanceStatus::InvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& pose_a,
+                               const ConvexShape& b, const Eigen::Isometry3d& pose_b,
+                               DistanceCache& cache, const DistanceSettings& settings) {
+  using Eigen::Matrix3d;
+  using Eigen::Vector3d;
+  DistanceResult result;
+  if (!pose_a.matrix().allFinite() || !pose_b.matrix().allFinite()) {
+    result.status = DistanceStatus::InvalidInput;
+    cache.valid = false;
+    return result;
+  }
+
+  // Work in the frame of a: only b's directions and support points are transformed.
+  const Matrix3d rotation_a = pose_a.linear();
+  const Matrix3d rotation_ab = rotation_a.transpose() * pose_b.linear();
+  const Vector3d translation_ab =
+      rotation_a.transpose() * (pose_b.translation() - pose_a.translation());
+  detail::CoreDifference difference(a, b, rotation_ab, translation_ab, cache.hint_a, cache.hint_b);
+  const double margin_a = a.margin();
+  const double margin_b = b.margin();
+
+  Vector3d initial_normal = Vector3d::UnitX();
+  if (cache.valid && cache.last_direction.allFinite()) {
+    initial_normal = cache.last_direction;
+  } else {
+    // Cold start: from b's origin toward a's.
+    const double centre_distance = translation_ab.norm();
+    if (centre_distance > 0.0) initial_normal = -translation_ab / centre_distance;
+  }
+
+  const detail::GjkOutcome gjk =
+      detail::runGjk(difference, cache, initial_normal, margin_a + margin_b, settings);
+
+  double core_distance = 0.0;
+  Vector3d normal = initial_normal;  // frame a, from b toward a
+  Vector3d core_point_a, core_point_b;
+  int iterations = gjk.iterations;
+  DistanceStatus status = DistanceStatus::Separated;
+  const detail::Simplex* final_simplex = &gjk.simplex;
+  detail::EpaOutcome epa;
+
+  if (gjk.kind == detail::GjkOutcome::Kind::Overlap) {
+    epa = detail::runEpa(difference, gjk.simplex, settings);
+    final_simplex = &epa.support;
+    core_distance = -epa.depth;
+    normal = epa.normal;
+    core_point_a = epa.point_a;
+    core_point_b = epa.point_b;
+    iterations += epa.iterations;
+    status = epa.status;
+  } else {
+    detail::witnessPoints(gjk.simplex, core_point_a, core_point_b);
+    const double v_norm = gjk.closest.norm();  // > touching_tolerance >= 0 here
+    if (v_norm > 0.0) normal = gjk.closest / v_norm;
+    core_distance = v_norm;
+    switch (gjk.kind) {
+      case detail::GjkOutcome::Kind::IterationCap:
+        status = DistanceStatus::IterationCap;
+        break;
+      case detail::GjkOutcome::Kind::EarlyExit:
+        status = DistanceStatus::EarlyExit;
+        core_distance = gjk.lower_bound;
+        break;
+      default:
+        status = core_distance > margin_a + margin_b ? DistanceStatus::Separated
+                                                     : DistanceStatus::Overlapping;
+        break;
+    }
+  }
+
+  // Grow the cores by their margins along the normal.
+  result.distance = core_distance - margin_a - margin_b;
+  result.point_a = pose_a * (core_point_a - margin_a * normal);
+  result.point_b = pose_a * (core_point_b + margin_b * normal);
+  result.normal = rotation_a * normal;
+  result.iterations = iterations;
+  result.status = status;
+
+  cache.last_direction = normal;
+  cache.simplex_size = final_simplex->size;
+  for (int i = 0; i < final_simplex->size; ++i) {
+    cache.simplex_a[i] = final_simplex->vertex[i].a;
+    cache.simplex_b[i] = final_simplex->vertex[i].b_local;
+  }
+  cache.valid = true;
+  return result;
+}
+
+}  // namespace clearance::geometry

@@ -1,0 +1,391 @@
+// STP-BV runtime: patches in flat arrays and the support walk with temporal coherence
+// (METHOD.md §1, "support point in direction v").
+
+#include "clearance/geometry/stpbv.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <string>
+
+#include "clearance/geometry/error.hpp"
+
+namespace clearance::geometry {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Smallest enclosing sphere (Welzl's algorithm in its iterative, move-to-front-free form: a ball
+// is rebuilt with the offending point on its boundary; expected linear time after a shuffle).
+
+/// A point counts as inside a candidate ball when its squared distance exceeds the squared radius
+/// by at most this fraction (absorbs the rounding of the circumcentre formulas).
+constexpr double kEnclosingRelativeSlack = 1e-12;
+
+struct Ball {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius2 = 0.0;
+};
+
+bool inside(const Ball& ball, const Eigen::Vector3d& p, double scale2) {
+  return (p - ball.center).squaredNorm() <=
+         ball.radius2 + kEnclosingRelativeSlack * std::max(ball.radius2, scale2);
+}
+
+Ball ballOf2(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return {(a + b) / 2.0, (a - b).squaredNorm() / 4.0};
+}
+
+/// Ball with a, b, c on its boundary, centred in their plane (circumcircle); for (nearly)
+/// collinear points, the ball of the farthest pair.
+Ball ballOf3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a;
+  const Eigen::Vector3d ac = c - a;
+  const Eigen::Vector3d n = ab.cross(ac);
+  const double n2 = n.squaredNorm();
+  if (n2 <= 1e-24 * ab.squaredNorm() * ac.squaredNorm()) {
+    Ball best = ballOf2(a, b);
+    for (const Ball& candidate : {ballOf2(a, c), ballOf2(b, c)})
+      if (candidate.radius2 > best.radius2) best = candidate;
+    return best;
+  }
+  const Eigen::Vector3d offset = (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) /
+                                 (2.0 * n2);
+  return {a + offset, offset.squaredNorm()};
+}
+
+/// Ball with a, b, c, d on its boundary (circumsphere); for (nearly) coplanar points, the smallest
+/// of the 3-point balls that contains all four.
+Ball ballOf4(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+             const Eigen::Vector3d& d, double scale2) {
+  Eigen::Matrix3d m;
+  m.row(0) = (b - a).transpose();
+  m.row(1) = (c - a).transpose();
+  m.row(2) = (d - a).transpose();
+  const Eigen::Vector3d rhs(m.row(0).squaredNorm() / 2.0, m.row(1).squaredNorm() / 2.0,
+                            m.row(2).squaredNorm() / 2.0);
+  const double det = m.determinant();
+  const double scale = m.row(0).norm() * m.row(1).norm() * m.row(2).norm();
+  if (std::abs(det) > 1e-12 * scale) {
+    const Eigen::Vector3d offset = m.partialPivLu().solve(rhs);
+    return {a + offset, offset.squaredNorm()};
+  }
+  Ball best;
+  best.radius2 = std::numeric_limits<double>::infinity();
+  const std::array<std::array<const Eigen::Vector3d*, 4>, 4> triples{
+      {{&a, &b, &c, &d}, {&a, &b, &d, &c}, {&a, &c, &d, &b}, {&b, &c, &d, &a}}};
+  for (const auto& t : triples) {
+    const Ball candidate = ballOf3(*t[0], *t[1], *t[2]);
+    if (inside(candidate, *t[3], scale2) && candidate.radius2 < best.radius2) best = candidate;
+  }
+  return best;
+}
+
+/// Runtime ids are file ids with the big-sphere triangles replaced by their merged patches and the
+/// real tori shifted accordingly.
+struct IdMap {
+  int small_count = 0;
+  int big_count = 0;
+  std::vector<int> big_to_merged;
+  int merged_count = 0;
+  int real_torus_count = 0;
+
+  int total() const { return small_count + big_count + real_torus_count; }
+  int toRuntime(int file_id) const {
+    if (file_id < small_count) return file_id;
+    if (file_id < small_count + big_count)
+      return small_count + big_to_merged[static_cast<std::size_t>(file_id - small_count)];
+    return small_count + merged_count + (file_id - small_count - big_count);
+  }
+};
+
+/// Linked big-sphere triangles are one face when their centres agree to this fraction of R (the
+/// builder writes a merged face's triangles with the very same centre).
+constexpr double kMergeCenterTolerance = 1e-12;
+
+int findRoot(std::vector<int>& parent, int i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    i = parent[static_cast<std::size_t>(i)];
+  }
+  return i;
+}
+
+Eigen::Vector3d unit(const Eigen::Vector3d& v, const std::string& what) {
+  const double n = v.norm();
+  if (!(n > 0.0) || !std::isfinite(n)) throw GeometryError("StpBv: " + what + " is not a direction");
+  return v / n;
+}
+
+}  // namespace
+
+BoundingSphere smallestEnclosingSphere(const std::vector<Eigen::Vector3d>& points) {
+  if (points.empty()) throw GeometryError("smallestEnclosingSphere: no points");
+  std::vector<Eigen::Vector3d> p = points;
+  std::mt19937 shuffle_engine(12345u);  // fixed seed: the result is deterministic
+  std::shuffle(p.begin(), p.end(), shuffle_engine);
+  double scale2 = 0.0;
+  for (const auto& q : p) scale2 = std::max(scale2, (q - p.front()).squaredNorm());
+  scale2 = std::max(scale2, 1e-300);
+  Ball ball{p.front(), 0.0};
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    if (inside(ball, p[i], scale2)) continue;
+    ball = Ball{p[i], 0.0};
+    for (std::size_t j = 0; j < i; ++j) {
+      if (inside(ball, p[j], scale2)) continue;
+      ball = ballOf2(p[i], p[j]);
+      for (std::size_t k = 0; k < j; ++k) {
+        if (inside(ball, p[k], scale2)) continue;
+        ball = ballOf3(p[i], p[j], p[k]);
+        for (std::size_t l = 0; l < k; ++l) {
+          if (inside(ball, p[l], scale2)) continue;
+          ball = ballOf4(p[i], p[j], p[k], p[l], scale2);
+        }
+      }
+    }
+  }
+  // Guard against rounding: the radius covers every point exactly.
+  double radius2 = ball.radius2;
+  for (const auto& q : p) radius2 = std::max(radius2, (q - ball.center).squaredNorm());
+  return BoundingSphere{ball.center, std::sqrt(radius2)};
+}
+
+StpBv::StpBv(StpBvDescription description) : description_(std::move(description)) {
+  const StpBvDescription& d = description_;
+  if (!(d.r > 0.0) || !std::isfinite(d.r) || !(d.R > d.r) || !std::isfinite(d.R))
+    throw GeometryError("StpBv: radii must satisfy 0 < r < R, got r = " + std::to_string(d.r) +
+                        ", R = " + std::to_string(d.R));
+  if (d.small_spheres.empty()) throw GeometryError("StpBv: no small sphere");
+  IdMap ids;
+  ids.small_count = static_cast<int>(d.small_spheres.size());
+  ids.big_count = static_cast<int>(d.big_spheres.size());
+  for (const auto& t : d.tori) ids.real_torus_count += t.real ? 1 : 0;
+  const int total = ids.total();
+  auto check_id = [&](int id, const std::string& where) {
+    if (id < 0 || id >= total)
+      throw GeometryError("StpBv: " + where + " names patch " + std::to_string(id) +
+                          ", expected an id in [0, " + std::to_string(total) + ")");
+  };
+  const double rho = d.R - d.r;  // core (ball hull) radius
+
+  // Merge big-sphere triangles linked through a plane limit and sharing their centre (one face
+  // written as triangles). Linked triangles with distinct centres (files from generators that
+  // link nearly co-spherical faces) stay separate patches, so that the support stays exact.
+  std::vector<int> parent(static_cast<std::size_t>(ids.big_count));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int b = 0; b < ids.big_count; ++b) {
+    const auto& big = d.big_spheres[static_cast<std::size_t>(b)];
+    if (!(big.radius > d.r)) throw GeometryError("StpBv: big sphere " + std::to_string(b) + " has radius <= r");
+    for (const auto& plane : big.planes) {
+      check_id(plane.neighbour, "big sphere " + std::to_string(b));
+      const int other = plane.neighbour - ids.small_count;
+      if (other >= 0 && other < ids.big_count &&
+          (d.big_spheres[static_cast<std::size_t>(other)].center - big.center).norm() <=
+              kMergeCenterTolerance * d.R)
+        parent[static_cast<std::size_t>(findRoot(parent, b))] = findRoot(parent, other);
+    }
+  }
+  ids.big_to_merged.assign(static_cast<std::size_t>(ids.big_count), -1);
+  std::vector<int> merged_first_triangle;
+  for (int b = 0; b < ids.big_count; ++b) {
+    const int root = findRoot(parent, b);
+    if (ids.big_to_merged[static_cast<std::size_t>(root)] < 0) {
+      ids.big_to_merged[static_cast<std::size_t>(root)] = ids.merged_count++;
+      merged_first_triangle.push_back(b);
+    }
+    ids.big_to_merged[static_cast<std::size_t>(b)] = ids.big_to_merged[static_cast<std::size_t>(root)];
+  }
+  merged_big_sphere_count_ = ids.merged_count;
+  real_torus_count_ = ids.real_torus_count;
+
+  patches_.reserve(static_cast<std::size_t>(ids.small_count + ids.merged_count + ids.real_torus_count));
+  // Small spheres: inside every cone.
+  for (int s = 0; s < ids.small_count; ++s) {
+    const auto& small = d.small_spheres[static_cast<std::size_t>(s)];
+    if (!small.center.allFinite()) throw GeometryError("StpBv: small sphere " + std::to_string(s) + " has a non-finite centre");
+    Patch patch{small.center, Eigen::Vector3d::Zero(), 0.0, 0.0,
+                static_cast<std::int32_t>(limits_.size()),
+                static_cast<std::int32_t>(small.cones.size()), Kind::kSmallSphere};
+    for (const auto& cone : small.cones) {
+      check_id(cone.neighbour, "small sphere " + std::to_string(s));
+      limits_.push_back({unit(cone.axis, "a cone axis of small sphere " + std::to_string(s)),
+                         cone.cos_angle, ids.toRuntime(cone.neighbour)});
+    }
+    patches_.push_back(patch);
+  }
+  // Merged big spheres: the positive side of every plane that leads out of the merged face.
+  for (int m = 0; m < ids.merged_count; ++m) {
+    const auto& first = d.big_spheres[static_cast<std::size_t>(merged_first_triangle[static_cast<std::size_t>(m)])];
+    Patch patch{first.center, Eigen::Vector3d::Zero(), first.radius - d.r, 0.0,
+                static_cast<std::int32_t>(limits_.size()), 0, Kind::kBigSphere};
+    for (int b = 0; b < ids.big_count; ++b) {
+      if (ids.big_to_merged[static_cast<std::size_t>(b)] != m) continue;
+      for (const auto& plane : d.big_spheres[static_cast<std::size_t>(b)].planes) {
+        const int next = ids.toRuntime(plane.neighbour);
+        if (next == ids.small_count + m) continue;  // internal diagonal of the merged face
+        limits_.push_back({unit(plane.normal, "a plane normal of big sphere " + std::to_string(b)), 0.0, next});
+        ++patch.limit_count;
+      }
+    }
+    patches_.push_back(patch);
+  }
+  // Real tori: outside both cones and on the negative side of both planes, i.e. the flipped
+  // limits -axis·v >= -cos and -normal·v >= 0.
+  for (std::size_t t = 0; t < d.tori.size(); ++t) {
+    const auto& torus = d.tori[t];
+    for (const auto& cone : torus.cones) check_id(cone.neighbour, "torus " + std::to_string(t));
+    for (const auto& plane : torus.planes) check_id(plane.neighbour, "torus " + std::to_string(t));
+    if (!torus.real) continue;
+    if (!(torus.sphere_radius > d.r) || !(torus.circle_radius >= 0.0))
+      throw GeometryError("StpBv: torus " + std::to_string(t) + " has invalid radii");
+    Patch patch{torus.center, unit(torus.axis, "the axis of torus " + std::to_string(t)),
+                torus.sphere_radius - d.r, torus.circle_radius,
+                static_cast<std::int32_t>(limits_.size()), 4, Kind::kTorus};
+    for (const auto& cone : torus.cones)
+      limits_.push_back({-unit(cone.axis, "a cone axis of torus " + std::to_string(t)),
+                         -cone.cos_angle, ids.toRuntime(cone.neighbour)});
+    for (const auto& plane : torus.planes)
+      limits_.push_back({-unit(plane.normal, "a plane normal of torus " + std::to_string(t)), 0.0,
+                         ids.toRuntime(plane.neighbour)});
+    patches_.push_back(patch);
+  }
+
+  // Bounding sphere: a ball of radius <= rho containing the vertices contains their ball hull
+  // (such a ball is an intersection of rho-balls), so the smallest enclosing sphere of the
+  // vertices, grown by r, bounds the STP-BV. Otherwise (not a valid ball hull) fall back to a
+  // bound from every patch's extent.
+  const std::vector<Eigen::Vector3d> centres = vertices();
+  BoundingSphere sphere = smallestEnclosingSphere(centres);
+  if (sphere.radius > rho) {
+    double radius = 0.0;
+    for (const auto& patch : patches_)
+      radius = std::max(radius, (patch.center - sphere.center).norm() + patch.circle_radius + patch.core_radius);
+    sphere.radius = radius;
+  }
+  sphere.radius += d.r;
+  bounding_sphere_ = sphere;
+}
+
+std::vector<Eigen::Vector3d> StpBv::vertices() const {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(description_.small_spheres.size());
+  for (const auto& s : description_.small_spheres) out.push_back(s.center);
+  return out;
+}
+
+double StpBv::largestSagitta() const {
+  double largest = 0.0;
+  for (const auto& big : description_.big_spheres) {
+    const Eigen::Vector3d& a = big.vertices[0];
+    const Eigen::Vector3d ab = big.vertices[1] - a;
+    const Eigen::Vector3d ac = big.vertices[2] - a;
+    const Eigen::Vector3d n = ab.cross(ac);
+    const double n2 = n.squaredNorm();
+    if (n2 <= 0.0) continue;
+    const double circumradius =
+        ((ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2.0 * n2)).norm();
+    const double core_rho = big.radius - description_.r;
+    const double clamped = std::min(circumradius, core_rho);
+    largest = std::max(largest, core_rho - std::sqrt(core_rho * core_rho - clamped * clamped));
+  }
+  // A torus bulges over its edge by the sagitta of its generating arc, rho - circle radius (at
+  // most its faces' sagitta; it matters alone for a spindle, which has no face).
+  for (const auto& torus : description_.tori)
+    if (torus.real) largest = std::max(largest, torus.sphere_radius - description_.r - torus.circle_radius);
+  return std::max(largest, 0.0);
+}
+
+inline Eigen::Vector3d StpBv::patchSupport(const Patch& patch, const Eigen::Vector3d& v) const {
+  switch (patch.kind) {
+    case Kind::kSmallSphere:
+      return patch.center;
+    case Kind::kBigSphere:
+      return patch.center + patch.core_radius * v;
+    case Kind::kTorus: {
+      // The generating sphere whose centre on the circle is opposite to v's component
+      // orthogonal to the axis (METHOD.md §1: c + rho_t w/|w| + R v, here with the core radius).
+      const Eigen::Vector3d w = patch.axis * patch.axis.dot(v) - v;
+      const double w_norm = w.norm();
+      Eigen::Vector3d point = patch.center + patch.core_radius * v;
+      if (w_norm > 0.0) point += (patch.circle_radius / w_norm) * w;
+      return point;
+    }
+  }
+  return patch.center;
+}
+
+int StpBv::coldStartPatch(const Eigen::Vector3d& v) const {
+  // The small sphere of the vertex farthest along v: its region is at most a few patches away.
+  int best = 0;
+  double best_height = -std::numeric_limits<double>::infinity();
+  const int small_count = static_cast<int>(description_.small_spheres.size());
+  for (int s = 0; s < small_count; ++s) {
+    const double height = patches_[static_cast<std::size_t>(s)].center.dot(v);
+    if (height > best_height) {
+      best_height = height;
+      best = s;
+    }
+  }
+  return best;
+}
+
+int StpBv::bruteForcePatch(const Eigen::Vector3d& v) const {
+  // The patch whose largest limit violation is smallest (0 or less: v is in its region).
+  int best = 0;
+  double best_violation = std::numeric_limits<double>::infinity();
+  const int count = static_cast<int>(patches_.size());
+  for (int id = 0; id < count; ++id) {
+    const Patch& patch = patches_[static_cast<std::size_t>(id)];
+    double worst = -std::numeric_limits<double>::infinity();
+    const Limit* limit = limits_.data() + patch.first_limit;
+    for (int k = 0; k < patch.limit_count; ++k)
+      worst = std::max(worst, limit[k].threshold - limit[k].axis.dot(v));
+    if (worst < best_violation) {
+      best_violation = worst;
+      best = id;
+      if (worst <= 0.0) break;
+    }
+  }
+  return best;
+}
+
+int StpBv::locatePatch(const Eigen::Vector3d& v, int hint, int* steps) const {
+  int id = (hint >= 0 && hint < static_cast<int>(patches_.size())) ? hint : coldStartPatch(v);
+  for (int step = 1; step <= kMaxWalkSteps; ++step) {
+    const Patch& patch = patches_[static_cast<std::size_t>(id)];
+    const Limit* limit = limits_.data() + patch.first_limit;
+    double worst = kRegionTolerance;
+    int next = -1;
+    for (int k = 0; k < patch.limit_count; ++k) {
+      const double violation = limit[k].threshold - limit[k].axis.dot(v);
+      if (violation > worst) {
+        worst = violation;
+        next = limit[k].next;
+      }
+    }
+    if (next < 0) {
+      if (steps != nullptr) *steps = step;
+      return id;
+    }
+    id = next;
+  }
+  if (steps != nullptr) *steps = -1;
+  return bruteForcePatch(v);
+}
+
+Eigen::Vector3d StpBv::coreSupport(const Eigen::Vector3d& direction, SupportHint& hint) const {
+  const int id = locatePatch(direction, hint.feature, nullptr);
+  hint.feature = id;
+  return patchSupport(patches_[static_cast<std::size_t>(id)], direction);
+}
+
+Eigen::Vector3d StpBv::coreSupportBruteForce(const Eigen::Vector3d& direction, int* patch) const {
+  const int id = bruteForcePatch(direction);
+  if (patch != nullptr) *patch = id;
+  return patchSupport(patches_[static_cast<std::size_t>(id)], direction);
+}
+
+}  // namespace clearance::geometry

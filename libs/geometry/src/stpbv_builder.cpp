@@ -1,0 +1,536 @@
+// STP-BV builder: ball hull by gift-wrapping, then patches (METHOD.md §1).
+//
+// Notation: rho = R - r is the ball-hull radius. A *face* is a set of (at least three) points on
+// one sphere of radius rho whose ball contains every point; its vertices form a convex polygon on
+// that sphere (co-spherical points are one face). Across each polygon edge (u, v), the neighbour
+// face is found by rotating the ball about the edge: its centre moves on the edge's circle of
+// centres (centre (u + v)/2, axis along u - v, radius sqrt(rho^2 - l^2/4)) away from the current
+// face, until the ball is about to lose a point; that point (and any other on the new sphere)
+// joins u and v on the new face.
+
+#include "clearance/geometry/stpbv_builder.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "clearance/geometry/convex_hull.hpp"
+#include "clearance/geometry/error.hpp"
+
+namespace clearance::geometry {
+namespace {
+
+/// A point outside a face's ball by more than this fraction of rho means the gift-wrapping went
+/// wrong (a bug or input beyond double precision); reported instead of building a wrong volume.
+constexpr double kContainmentRelativeTolerance = 1e-6;
+
+/// 2D cross products (gnomonic plane, dimensionless) below this count as collinear when ordering
+/// a face's polygon; such middle points lie on an edge arc and get no patch of their own.
+constexpr double kPolygonCollinearTolerance = 1e-12;
+
+/// A member of the current face that would stop the rotation after a turn of at most this many
+/// co-sphericity tolerances (radians) is part of the current face, not of the next one.
+constexpr double kSameFaceTurnFactor = 100.0;
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string str(double value) {
+  std::ostringstream out;
+  out.precision(9);
+  out << value;
+  return out.str();
+}
+
+struct Face {
+  Eigen::Vector3d center;       ///< ball centre, at rho from every vertex
+  std::vector<int> members;     ///< every point on the sphere (within tolerance)
+  std::vector<int> polygon;     ///< the face's vertices, CCW seen from outside
+};
+
+using DirectedEdge = std::pair<int, int>;
+
+class BallHullWrapper {
+ public:
+  BallHullWrapper(const std::vector<Eigen::Vector3d>& points, double rho,
+                  const Eigen::Vector3d& enclosing_center, double relative_tolerance)
+      : p_(points), rho_(rho), inner_(enclosing_center), tolerance_(relative_tolerance) {}
+
+  /// Runs the gift-wrapping; afterwards faces() holds every face and owner() every directed edge.
+  void run() {
+    addFace(firstFace());
+    std::deque<std::pair<int, std::size_t>> pending;  // (face, polygon edge index)
+    auto push_edges = [&](int f) {
+      for (std::size_t k = 0; k < faces_[static_cast<std::size_t>(f)].polygon.size(); ++k)
+        pending.emplace_back(f, k);
+    };
+    push_edges(0);
+    while (!pending.empty()) {
+      const auto [f, k] = pending.front();
+      pending.pop_front();
+      const std::vector<int>& polygon = faces_[static_cast<std::size_t>(f)].polygon;
+      const int u = polygon[k];
+      const int v = polygon[(k + 1) % polygon.size()];
+      if (owner_.count({v, u}) != 0) continue;  // the neighbour is known
+      Face next = rotateAcross(faces_[static_cast<std::size_t>(f)], u, v);
+      const int g = addFace(std::move(next));
+      if (owner_.count({v, u}) == 0 || owner_.at({v, u}) != g)
+        throw GeometryError("buildStpBv: the face across edge (" + std::to_string(u) + ", " +
+                            std::to_string(v) + ") does not contain it (ball-hull tolerance " + str(tolerance_) + ")");
+      push_edges(g);
+    }
+    for (const auto& [edge, face] : owner_)
+      if (owner_.count({edge.second, edge.first}) == 0)
+        throw GeometryError("buildStpBv: the ball hull is not closed at edge (" +
+                            std::to_string(edge.first) + ", " + std::to_string(edge.second) + ")");
+  }
+
+  const std::vector<Face>& faces() const { return faces_; }
+  const std::map<DirectedEdge, int>& owner() const { return owner_; }
+
+ private:
+  /// Every point within rho (1 + tolerance) of `center`; throws otherwise.
+  void checkContainment(const Eigen::Vector3d& center) const {
+    const double limit = rho_ * (1.0 + kContainmentRelativeTolerance);
+    for (std::size_t q = 0; q < p_.size(); ++q)
+      if ((p_[q] - center).norm() > limit)
+        throw GeometryError("buildStpBv: internal error, point " + std::to_string(q) +
+                            " is outside a ball-hull face's ball by " +
+                            str((p_[q] - center).norm() - rho_) + " m");
+  }
+
+  /// The face of the ball centred at `center`: its members and their convex polygon.
+  Face makeFace(const Eigen::Vector3d& center, std::initializer_list<int> forced) const {
+    checkContainment(center);
+    Face face;
+    face.center = center;
+    const double on_sphere = rho_ * (1.0 - tolerance_);
+    for (std::size_t q = 0; q < p_.size(); ++q) {
+      const bool is_forced = std::find(forced.begin(), forced.end(), static_cast<int>(q)) != forced.end();
+      if (is_forced || (p_[q] - center).norm() >= on_sphere) face.members.push_back(static_cast<int>(q));
+    }
+    // Gnomonic projection about the direction from the centre toward the points' enclosing
+    // centre: every member is within 90 degrees of it (the members lie in a cap of chord radius
+    // below rho), and great circles project to lines, so the spherical polygon is a planar one.
+    const Eigen::Vector3d axis = (inner_ - center).normalized();
+    const Eigen::Vector3d e_u = axis.unitOrthogonal();
+    const Eigen::Vector3d e_v = axis.cross(e_u);
+    std::vector<Eigen::Vector2d> planar;
+    for (int m : face.members) {
+      const Eigen::Vector3d d = p_[static_cast<std::size_t>(m)] - center;
+      const double height = d.dot(axis);
+      planar.emplace_back(d.dot(e_u) / height, d.dot(e_v) / height);
+    }
+    std::vector<int> order(planar.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      const auto& pa = planar[static_cast<std::size_t>(a)];
+      const auto& pb = planar[static_cast<std::size_t>(b)];
+      return pa.x() < pb.x() || (pa.x() == pb.x() && pa.y() < pb.y());
+    });
+    auto cross = [&](int o, int a, int b) {
+      const Eigen::Vector2d oa = planar[static_cast<std::size_t>(a)] - planar[static_cast<std::size_t>(o)];
+      const Eigen::Vector2d ob = planar[static_cast<std::size_t>(b)] - planar[static_cast<std::size_t>(o)];
+      return oa.x() * ob.y() - oa.y() * ob.x();
+    };
+    std::vector<int> chain(2 * order.size() + 1);
+    std::size_t k = 0;
+    for (int index : order) {
+      while (k >= 2 && cross(chain[k - 2], chain[k - 1], index) <= kPolygonCollinearTolerance) --k;
+      chain[k++] = index;
+    }
+    const std::size_t lower = k + 1;
+    for (auto it = order.rbegin() + 1; it != order.rend(); ++it) {
+      while (k >= lower && cross(chain[k - 2], chain[k - 1], *it) <= kPolygonCollinearTolerance) --k;
+      chain[k++] = *it;
+    }
+    chain.resize(k - 1);
+    if (chain.size() < 3)
+      throw GeometryError("buildStpBv: internal error, a ball-hull face has fewer than 3 corners");
+    for (int c : chain) face.polygon.push_back(face.members[static_cast<std::size_t>(c)]);
+    return face;
+  }
+
+  int addFace(Face face) {
+    const int id = static_cast<int>(faces_.size());
+    const std::size_t n = face.polygon.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const DirectedEdge edge{face.polygon[k], face.polygon[(k + 1) % n]};
+      if (owner_.count(edge) != 0) {
+        const Face& other = faces_[static_cast<std::size_t>(owner_.at(edge))];
+        std::fprintf(stderr, "conflict: existing %d centre %g %g %g poly", owner_.at(edge), other.center.x(), other.center.y(), other.center.z());
+        for (int m : other.polygon) std::fprintf(stderr, " %d", m);
+        std::fprintf(stderr, "\n new centre %g %g %g poly", face.center.x(), face.center.y(), face.center.z());
+        for (int m : face.polygon) std::fprintf(stderr, " %d", m);
+        std::fprintf(stderr, " members %zu\n", face.members.size());
+        for (size_t f = 0; f < faces_.size(); ++f) { std::fprintf(stderr, " face %zu: c %g %g %g:", f, faces_[f].center.x(), faces_[f].center.y(), faces_[f].center.z()); for (int m : faces_[f].polygon) std::fprintf(stderr, " %d", m); std::fprintf(stderr, "\n"); }
+      }
+      if (owner_.count(edge) != 0)
+        throw GeometryError("buildStpBv: two ball-hull faces claim edge (" +
+                            std::to_string(edge.first) + ", " + std::to_string(edge.second) +
+                            "); the points are co-spherical to about the tolerance " +
+                            str(tolerance_));
+      owner_[edge] = id;
+    }
+    faces_.push_back(std::move(face));
+    return id;
+  }
+
+  /// Rotates the ball whose sphere passes through p_u and p_v, centre `start`, about the edge,
+  /// toward `toward` (a point on the side the centre moves to); returns the centre where the ball
+  /// is about to lose a point. `excluded` are the current face's members (candidates too: when
+  /// every point is on one sphere the next face has the same points).
+  Eigen::Vector3d rotateAboutEdge(int u, int v, const Eigen::Vector3d& start,
+                                  const Eigen::Vector3d& toward,
+                                  const std::vector<int>& excluded) const {
+    const Eigen::Vector3d& pu = p_[static_cast<std::size_t>(u)];
+    const Eigen::Vector3d& pv = p_[static_cast<std::size_t>(v)];
+    const Eigen::Vector3d mid = (pu + pv) / 2.0;
+    const double length = (pv - pu).norm();
+    const Eigen::Vector3d axis = (pv - pu) / length;
+    const double circle = std::sqrt(std::max(0.0, rho_ * rho_ - length * length / 4.0));
+    Eigen::Vector3d e1 = start - mid;
+    e1 -= axis * axis.dot(e1);
+    e1.normalize();
+    Eigen::Vector3d e2 = axis.cross(e1);
+    if (e2.dot(toward - mid) < 0.0) e2 = -e2;
+    // Point q stays in the ball centred at mid + circle (cos t e1 + sin t e2) while
+    // x cos t + y sin t >= k_q (x, y its coordinates along e1, e2), i.e. while
+    // |t - phi| <= alpha with phi = atan2(y, x), cos alpha = k_q / hypot(x, y). It leaves at
+    // t = phi + alpha.
+    double best = 2.0 * kPi + 1.0;
+    for (std::size_t q = 0; q < p_.size(); ++q) {
+      const int qi = static_cast<int>(q);
+      if (qi == u || qi == v) continue;
+      const bool member = std::find(excluded.begin(), excluded.end(), qi) != excluded.end();
+      const Eigen::Vector3d d = p_[q] - mid;
+      const double x = d.dot(e1);
+      const double y = d.dot(e2);
+      const double s = std::hypot(x, y);
+      const double k = (d.squaredNorm() + circle * circle - rho_ * rho_) / (2.0 * circle);
+      if (k <= -s) continue;  // inside for every angle (e.g. on the segment [u, v])
+      const double alpha = std::acos(std::clamp(k / s, -1.0, 1.0));
+      const double leave = std::max(0.0, std::atan2(y, x) + alpha);
+      // A member of the current face leaves at 2 alpha > 0 (it is on the inner side of the edge);
+      // a turn within the co-sphericity tolerance would only find the current face again.
+      if (member && leave <= kSameFaceTurnFactor * tolerance_) continue;
+      best = std::min(best, leave);
+    }
+    if (best > 2.0 * kPi)
+      throw GeometryError("buildStpBv: internal error, the ball rotating about edge (" +
+                          std::to_string(u) + ", " + std::to_string(v) + ") never stops");
+    return mid + circle * (std::cos(best) * e1 + std::sin(best) * e2);
+  }
+
+  Face rotateAcross(const Face& face, int u, int v) const {
+    Eigen::Vector3d inside = Eigen::Vector3d::Zero();
+    for (int m : face.polygon) inside += p_[static_cast<std::size_t>(m)];
+    inside /= static_cast<double>(face.polygon.size());
+    const Eigen::Vector3d center = rotateAboutEdge(u, v, face.center, inside, face.members);
+    return makeFace(center, {u, v});
+  }
+
+  /// The first face: a ball of radius rho about the enclosing centre holds every point strictly;
+  /// it is translated until it touches a point, turned about that point until it touches a second
+  /// one, then rotated about those two until it touches a third.
+  Face firstFace() const {
+    const Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // any direction works
+    double t_first = std::numeric_limits<double>::infinity();
+    int first = 0;
+    for (std::size_t q = 0; q < p_.size(); ++q) {
+      const Eigen::Vector3d w = p_[q] - inner_;
+      const double b = w.dot(direction);
+      const double t = b + std::sqrt(std::max(0.0, b * b - w.squaredNorm() + rho_ * rho_));
+      if (t < t_first) {
+        t_first = t;
+        first = static_cast<int>(q);
+      }
+    }
+    const Eigen::Vector3d c1 = inner_ + t_first * direction;
+    const Eigen::Vector3d& p1 = p_[static_cast<std::size_t>(first)];
+    // Turn: the centre is p1 - rho n with n in the normal cone of p1, where every q satisfies
+    // a_q·n >= c_q (a_q = (p1 - q)/l, c_q = l/(2 rho)); move n on a great circle until the first
+    // of these constraints becomes active.
+    const Eigen::Vector3d n0 = (p1 - c1).normalized();
+    const Eigen::Vector3d tangent = n0.unitOrthogonal();
+    double best = 2.0 * kPi + 1.0;
+    int second = -1;
+    for (std::size_t q = 0; q < p_.size(); ++q) {
+      if (static_cast<int>(q) == first) continue;
+      const Eigen::Vector3d diff = p1 - p_[q];
+      const double l = diff.norm();
+      if (l <= 0.0) continue;
+      const Eigen::Vector3d a = diff / l;
+      const double c = l / (2.0 * rho_);
+      const double x = a.dot(n0);
+      const double y = a.dot(tangent);
+      const double s = std::hypot(x, y);
+      const double alpha = std::acos(std::clamp(c / s, -1.0, 1.0));
+      const double leave = std::max(0.0, std::atan2(y, x) + alpha);
+      if (leave < best) {
+        best = leave;
+        second = static_cast<int>(q);
+      }
+    }
+    if (second < 0) throw GeometryError("buildStpBv: internal error, no second ball-hull vertex");
+    const Eigen::Vector3d n2 = std::cos(best) * n0 + std::sin(best) * tangent;
+    const Eigen::Vector3d c2 = p1 - rho_ * n2;
+    // Rotate about (first, second) in either sense; points already on the sphere stop it at once.
+    const Eigen::Vector3d axis = (p_[static_cast<std::size_t>(second)] - p1).normalized();
+    const Eigen::Vector3d toward = c2 + axis.cross(c2 - p1);
+    const Eigen::Vector3d c3 = rotateAboutEdge(first, second, c2, toward, {});
+    return makeFace(c3, {first, second});
+  }
+
+  const std::vector<Eigen::Vector3d>& p_;
+  const double rho_;
+  const Eigen::Vector3d inner_;
+  const double tolerance_;
+  std::vector<Face> faces_;
+  std::map<DirectedEdge, int> owner_;
+};
+
+StpBvConeLimit cone(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double rho, int neighbour) {
+  const double l = (from - to).norm();
+  return StpBvConeLimit{neighbour, l / (2.0 * rho), (from - to) / l};
+}
+
+/// The spindle of two points (ball hull of a segment): two small spheres and two half tori split
+/// by a plane through the axis, so that every torus has the file layout's two plane limits.
+void buildSpindle(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double rho,
+                  StpBvDescription& d) {
+  const double l = (p - q).norm();
+  const Eigen::Vector3d axis = (p - q) / l;
+  const Eigen::Vector3d split = axis.unitOrthogonal();  // half torus 0: split·v >= 0
+  const int torus0 = 2;
+  const int torus1 = 3;
+  d.small_spheres = {StpBvSmallSphere{d.r, p, {cone(p, q, rho, torus0), cone(p, q, rho, torus1)}},
+                     StpBvSmallSphere{d.r, q, {cone(q, p, rho, torus0), cone(q, p, rho, torus1)}}};
+  for (int half = 0; half < 2; ++half) {
+    StpBvTorus torus;
+    torus.real = true;
+    torus.circle_radius = std::sqrt(std::max(0.0, rho * rho - l * l / 4.0));
+    torus.sphere_radius = d.R;
+    torus.center = (p + q) / 2.0;
+    torus.axis = axis;
+    torus.cones = {cone(p, q, rho, 0), cone(q, p, rho, 1)};
+    // The torus is on the negative side of its planes: half 0 keeps split·v >= 0.
+    const Eigen::Vector3d normal = half == 0 ? Eigen::Vector3d(-split) : split;
+    const int other = half == 0 ? torus1 : torus0;
+    torus.planes = {StpBvPlaneLimit{other, normal}, StpBvPlaneLimit{other, normal}};
+    d.tori.push_back(torus);
+  }
+}
+
+/// Patches of a ball hull given by its faces: small spheres of the used vertices, fan
+/// triangulated big spheres, a real torus per edge and a degenerate one per fan diagonal.
+void buildPatches(const std::vector<Eigen::Vector3d>& p, double rho,
+                  const std::vector<Face>& faces, const std::map<DirectedEdge, int>& owner,
+                  StpBvDescription& d, StpBvBuildReport& report) {
+  // Small-sphere ids of the vertices on some face, in input order.
+  std::vector<int> small_id(p.size(), -1);
+  for (const auto& face : faces)
+    for (int v : face.polygon) small_id[static_cast<std::size_t>(v)] = 0;
+  int small_count = 0;
+  for (auto& id : small_id)
+    if (id == 0) id = small_count++;
+  // Real tori: one per undirected edge, numbered in the order the faces list them.
+  std::map<DirectedEdge, int> torus_of;  // keyed by (min, max)
+  std::vector<DirectedEdge> torus_edges;  // (u, v) as the first face lists it
+  for (const auto& face : faces)
+    for (std::size_t k = 0; k < face.polygon.size(); ++k) {
+      const int u = face.polygon[k];
+      const int v = face.polygon[(k + 1) % face.polygon.size()];
+      const DirectedEdge key{std::min(u, v), std::max(u, v)};
+      if (torus_of.count(key) == 0) {
+        torus_of[key] = static_cast<int>(torus_edges.size());
+        torus_edges.emplace_back(u, v);
+      }
+    }
+  int big_count = 0;
+  for (const auto& face : faces) big_count += static_cast<int>(face.polygon.size()) - 2;
+  const int torus_base = small_count + big_count;
+
+  struct Side {
+    int big_sphere;
+    Eigen::Vector3d normal;
+  };
+  std::map<DirectedEdge, Side> side_of;  // boundary edge -> triangle holding it
+  std::vector<StpBvTorus> degenerate;
+  auto unit_normal = [&](const Eigen::Vector3d& c, int a, int b) {
+    return Eigen::Vector3d((p[static_cast<std::size_t>(a)] - c).cross(p[static_cast<std::size_t>(b)] - c).normalized());
+  };
+  for (const auto& face : faces) {
+    const std::vector<int>& poly = face.polygon;
+    const int m = static_cast<int>(poly.size());
+    const int first_triangle = small_count + static_cast<int>(d.big_spheres.size());
+    for (int k = 1; k + 1 < m; ++k) {
+      const int id = first_triangle + (k - 1);
+      const std::array<int, 3> corner{poly[0], poly[static_cast<std::size_t>(k)], poly[static_cast<std::size_t>(k + 1)]};
+      StpBvBigSphere big;
+      big.radius = d.R;
+      big.center = face.center;
+      for (int c = 0; c < 3; ++c) {
+        const int a = corner[static_cast<std::size_t>(c)];
+        const int b = corner[static_cast<std::size_t>((c + 1) % 3)];
+        big.vertices[static_cast<std::size_t>(c)] = p[static_cast<std::size_t>(a)];
+        const Eigen::Vector3d normal = unit_normal(face.center, a, b);
+        int neighbour = -1;
+        const bool boundary = (c == 1) || (c == 0 && k == 1) || (c == 2 && k + 2 == m);
+        if (boundary) {
+          neighbour = torus_base + torus_of.at({std::min(a, b), std::max(a, b)});
+          side_of[{a, b}] = Side{id, normal};
+        } else {
+          neighbour = c == 0 ? id - 1 : id + 1;  // the fan's neighbouring triangle
+        }
+        big.planes[static_cast<std::size_t>(c)] = StpBvPlaneLimit{neighbour, normal};
+      }
+      d.big_spheres.push_back(big);
+      if (k >= 2) {  // diagonal (poly[0], poly[k]) between triangles id - 1 and id
+        const Eigen::Vector3d& pa = p[static_cast<std::size_t>(poly[0])];
+        const Eigen::Vector3d& pb = p[static_cast<std::size_t>(poly[static_cast<std::size_t>(k)])];
+        const double l = (pa - pb).norm();
+        StpBvTorus torus;
+        torus.real = false;
+        torus.circle_radius = std::sqrt(std::max(0.0, rho * rho - l * l / 4.0));
+        torus.sphere_radius = d.R;
+        torus.center = (pa + pb) / 2.0;
+        torus.axis = (pa - pb) / l;
+        torus.cones = {cone(pa, pb, rho, small_id[static_cast<std::size_t>(poly[0])]),
+                       cone(pb, pa, rho, small_id[static_cast<std::size_t>(poly[static_cast<std::size_t>(k)])])};
+        torus.planes = {StpBvPlaneLimit{id - 1, unit_normal(face.center, poly[static_cast<std::size_t>(k)], poly[0])},
+                        StpBvPlaneLimit{id, unit_normal(face.center, poly[0], poly[static_cast<std::size_t>(k)])}};
+        degenerate.push_back(torus);
+      }
+    }
+  }
+  // Real tori and the small spheres' cones toward them.
+  d.small_spheres.resize(static_cast<std::size_t>(small_count));
+  for (std::size_t v = 0; v < p.size(); ++v)
+    if (small_id[v] >= 0) {
+      d.small_spheres[static_cast<std::size_t>(small_id[v])].radius = d.r;
+      d.small_spheres[static_cast<std::size_t>(small_id[v])].center = p[v];
+    }
+  for (std::size_t t = 0; t < torus_edges.size(); ++t) {
+    const auto [u, v] = torus_edges[t];
+    const Eigen::Vector3d& pu = p[static_cast<std::size_t>(u)];
+    const Eigen::Vector3d& pv = p[static_cast<std::size_t>(v)];
+    const double l = (pu - pv).norm();
+    StpBvTorus torus;
+    torus.real = true;
+    torus.circle_radius = std::sqrt(std::max(0.0, rho * rho - l * l / 4.0));
+    torus.sphere_radius = d.R;
+    torus.center = (pu + pv) / 2.0;
+    torus.axis = (pu - pv) / l;
+    const int su = small_id[static_cast<std::size_t>(u)];
+    const int sv = small_id[static_cast<std::size_t>(v)];
+    torus.cones = {cone(pu, pv, rho, su), cone(pv, pu, rho, sv)};
+    const Side& a = side_of.at({u, v});
+    const Side& b = side_of.at({v, u});
+    torus.planes = {StpBvPlaneLimit{a.big_sphere, a.normal}, StpBvPlaneLimit{b.big_sphere, b.normal}};
+    d.tori.push_back(torus);
+    const int torus_id = torus_base + static_cast<int>(t);
+    d.small_spheres[static_cast<std::size_t>(su)].cones.push_back(cone(pu, pv, rho, torus_id));
+    d.small_spheres[static_cast<std::size_t>(sv)].cones.push_back(cone(pv, pu, rho, torus_id));
+  }
+  d.tori.insert(d.tori.end(), degenerate.begin(), degenerate.end());
+  (void)owner;
+
+  report.faces = static_cast<int>(faces.size());
+  report.merged_faces = static_cast<int>(
+      std::count_if(faces.begin(), faces.end(), [](const Face& f) { return f.polygon.size() > 3; }));
+  report.degenerate_tori = static_cast<int>(degenerate.size());
+}
+
+}  // namespace
+
+StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& points,
+                                       const StpBvOptions& options, StpBvBuildReport* report_out) {
+  if (!(options.r > 0.0) || !std::isfinite(options.r))
+    throw GeometryError("buildStpBv: r must be a positive finite length (m), got " + str(options.r));
+  if (!(options.R > options.r) || !std::isfinite(options.R))
+    throw GeometryError("buildStpBv: R must be finite and larger than r = " + str(options.r) +
+                        ", got " + str(options.R));
+  if (points.empty()) throw GeometryError("buildStpBv: no points (expected at least one)");
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!points[i].allFinite())
+      throw GeometryError("buildStpBv: point " + std::to_string(i) + " has a non-finite coordinate");
+
+  StpBvBuildReport report;
+  report.R_requested = options.R;
+  const ConvexHull hull = computeConvexHull(points);
+  const std::vector<Eigen::Vector3d>& candidates = hull.vertices;
+  report.hull_vertices = static_cast<int>(candidates.size());
+  const BoundingSphere enclosing = smallestEnclosingSphere(candidates);
+  report.enclosing_radius = enclosing.radius;
+
+  double R = options.R;
+  if (enclosing.radius >= kMaxEnclosingRadiusFraction * (R - options.r)) {
+    const double enlarged = options.r + kEnlargedRhoFactor * enclosing.radius;
+    const std::string why = "the smallest enclosing radius " + str(enclosing.radius) +
+                            " m is at least " + str(kMaxEnclosingRadiusFraction) +
+                            " x (R - r) = " + str(kMaxEnclosingRadiusFraction * (R - options.r)) + " m";
+    if (!options.allow_larger_R)
+      throw GeometryError("buildStpBv: the body is too large for R = " + str(R) + " m: " + why +
+                          "; use R >= " + str(enlarged) + " m");
+    report.R_enlarged = true;
+    report.note = "R enlarged from " + str(R) + " to " + str(enlarged) + " m (r + " +
+                  str(kEnlargedRhoFactor) + " x enclosing radius) because " + why + ". ";
+    R = enlarged;
+  }
+  report.R_used = R;
+  const double rho = R - options.r;
+
+  StpBvDescription d;
+  d.r = options.r;
+  d.R = R;
+  if (candidates.size() == 1) {
+    d.small_spheres.push_back(StpBvSmallSphere{d.r, candidates.front(), {}});
+    report.note += "single point: a sphere of radius r.";
+  } else if (candidates.size() == 2) {
+    buildSpindle(candidates[0], candidates[1], rho, d);
+    report.note += "collinear points: a spindle (two small spheres, two half tori).";
+  } else {
+    if (hull.volume <= 0.0) report.note += "coplanar points: faces on both sides of the plane.";
+    // Co-sphericity is judged with a relative tolerance; points co-spherical to about that
+    // tolerance could be judged differently from two faces, so retry with the next tolerance of
+    // the ladder when the faces do not close up.
+    std::string failures;
+    bool built = false;
+    for (const double tolerance : kBallHullToleranceLadder) {
+      try {
+        BallHullWrapper wrapper(candidates, rho, enclosing.center, tolerance);
+        wrapper.run();
+        buildPatches(candidates, rho, wrapper.faces(), wrapper.owner(), d, report);
+        if (tolerance != kBallHullToleranceLadder.front())
+          report.note += "co-sphericity tolerance " + str(tolerance) + " used. ";
+        built = true;
+        break;
+      } catch (const GeometryError& e) {
+        failures += std::string(" [") + e.what() + "]";
+      }
+    }
+    if (!built) throw GeometryError("buildStpBv: the ball hull could not be built:" + failures);
+  }
+  report.small_spheres = static_cast<int>(d.small_spheres.size());
+  report.big_spheres = static_cast<int>(d.big_spheres.size());
+  report.real_tori = static_cast<int>(
+      std::count_if(d.tori.begin(), d.tori.end(), [](const StpBvTorus& t) { return t.real; }));
+  report.degenerate_tori = static_cast<int>(d.tori.size()) - report.real_tori;
+  report.dropped_vertices = report.hull_vertices - report.small_spheres;
+  if (report_out != nullptr) *report_out = report;
+  return d;
+}
+
+StpBv buildStpBv(const std::vector<Eigen::Vector3d>& points, const StpBvOptions& options,
+                 StpBvBuildReport* report) {
+  return StpBv(buildStpBvDescription(points, options, report));
+}
+
+}  // namespace clearance::geometry
