@@ -10,6 +10,16 @@ proximity:
   cache: ~/.cache/clearance/stpbv
   pairs:
     mode: all
+    # The hip and shoulder joint clusters put three joints within a few centimetres: links two
+    # joints apart inside one cluster touch by construction, at every posture (the joint limits
+    # keep them apart in reality). Every other pair is checked.
+    exclude:
+      - [base_link, "*_hip_r_link"]
+      - [base_link, "*_hip_p_link"]
+      - [r_hip_y_link, r_hip_p_link]
+      - [l_hip_y_link, l_hip_p_link]
+      - [chest_link, "*_shoulder_r_link"]
+      - [chest_link, "*_shoulder_y_link"]
   obstacles:
     - name: ball
       shape: sphere
