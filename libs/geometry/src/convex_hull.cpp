@@ -89,22 +89,27 @@ std::vector<int> convexPolygon2d(const std::vector<Eigen::Vector2d>& points) {
   });
   double extent2 = 0.0;
   for (const auto& p : points)
-    extent2 = std::max(extent2, (p - points[static_cast<std::size_t>(order.front())]).squaredNorm());
+    extent2 =
+        std::max(extent2, (p - points[static_cast<std::size_t>(order.front())]).squaredNorm());
   const double collinear = kCollinearRelativeTolerance * extent2;
   auto cross = [&](int o, int a, int b) {
-    const Eigen::Vector2d oa = points[static_cast<std::size_t>(a)] - points[static_cast<std::size_t>(o)];
-    const Eigen::Vector2d ob = points[static_cast<std::size_t>(b)] - points[static_cast<std::size_t>(o)];
+    const Eigen::Vector2d oa =
+        points[static_cast<std::size_t>(a)] - points[static_cast<std::size_t>(o)];
+    const Eigen::Vector2d ob =
+        points[static_cast<std::size_t>(b)] - points[static_cast<std::size_t>(o)];
     return oa.x() * ob.y() - oa.y() * ob.x();
   };
   std::vector<int> chain(2 * order.size());
   std::size_t k = 0;
   for (int index : order) {  // lower chain
-    while (k >= 2 && cross(chain[k - 2], chain[k - 1], index) <= collinear) --k;
+    while (k >= 2 && cross(chain[k - 2], chain[k - 1], index) <= collinear)
+      --k;
     chain[k++] = index;
   }
   const std::size_t lower_size = k + 1;
   for (auto it = order.rbegin() + 1; it != order.rend(); ++it) {  // upper chain
-    while (k >= lower_size && cross(chain[k - 2], chain[k - 1], *it) <= collinear) --k;
+    while (k >= lower_size && cross(chain[k - 2], chain[k - 1], *it) <= collinear)
+      --k;
     chain[k++] = *it;
   }
   chain.resize(k > 1 ? k - 1 : k);
@@ -134,7 +139,8 @@ ConvexHull flatHull(const std::vector<Eigen::Vector3d>& points, const Eigen::Vec
   for (const auto& p : points)
     planar.emplace_back((p - centroid).dot(axes.col(0)), (p - centroid).dot(axes.col(1)));
   const std::vector<int> polygon = convexPolygon2d(planar);
-  for (int index : polygon) hull.vertices.push_back(points[static_cast<std::size_t>(index)]);
+  for (int index : polygon)
+    hull.vertices.push_back(points[static_cast<std::size_t>(index)]);
   // The polygon is CCW in the (axis0, axis1) frame: the fan (0, k, k+1) is CCW seen from the side
   // of axis0 x axis1, its reverse from the other side; together a closed flat surface.
   const int n = static_cast<int>(polygon.size());
@@ -158,7 +164,8 @@ ConvexHull computeConvexHull(const std::vector<Eigen::Vector3d>& points) {
 
   // Rank of the set: singular values of the centred points.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p;
+  for (const auto& p : points)
+    centroid += p;
   centroid /= static_cast<double>(points.size());
   Eigen::MatrixXd centred(points.size(), 3);
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -166,7 +173,8 @@ ConvexHull computeConvexHull(const std::vector<Eigen::Vector3d>& points) {
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinV);
   const Eigen::Vector3d singular = svd.singularValues();
   double magnitude = 0.0;
-  for (const auto& p : points) magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());
+  for (const auto& p : points)
+    magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());
   const double rounding =
       kRoundingRelativeTolerance * magnitude * std::sqrt(static_cast<double>(points.size()));
   const double zero = std::max(kFlatRelativeTolerance * singular(0), rounding);
@@ -177,7 +185,8 @@ ConvexHull computeConvexHull(const std::vector<Eigen::Vector3d>& points) {
 
   std::vector<coordT> coordinates(3 * points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
-    for (int k = 0; k < 3; ++k) coordinates[3 * i + static_cast<std::size_t>(k)] = points[i](k);
+    for (int k = 0; k < 3; ++k)
+      coordinates[3 * i + static_cast<std::size_t>(k)] = points[i](k);
 
   CapturedStream errors;
   qhT qh_storage;

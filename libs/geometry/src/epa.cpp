@@ -130,7 +130,8 @@ class Polytope {
     overflow = false;
     const Face seed_face = faces[seed];
     removeFace(seed);
-    for (int e = 0; e < 3; ++e) silhouette(seed_face.adjacent[e], seed_face.adjacent_edge[e], point);
+    for (int e = 0; e < 3; ++e)
+      silhouette(seed_face.adjacent[e], seed_face.adjacent_edge[e], point);
     if (overflow || horizon_count < 3) return false;
 
     // Fan: the face on horizon edge (p, q) of a kept face is (q, p, new_vertex); its edge 0 is
@@ -172,7 +173,8 @@ std::array<double, 3> originBarycentric(const Polytope& polytope, const Face& fa
                                   face.normal.dot((w2 - projection).cross(w0 - projection)),
                                   face.normal.dot((w0 - projection).cross(w1 - projection))};
   const double sum = lambda[0] + lambda[1] + lambda[2];  // twice the area, > 0
-  for (double& l : lambda) l /= sum;
+  for (double& l : lambda)
+    l /= sum;
   return lambda;
 }
 
@@ -247,7 +249,8 @@ EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
   Polytope polytope;
   const double tolerance = settings.epa_absolute_tolerance;
   int iterations = 0;
-  for (int i = 0; i < gjk_simplex.size; ++i) polytope.vertices[i] = gjk_simplex.vertex[i];
+  for (int i = 0; i < gjk_simplex.size; ++i)
+    polytope.vertices[i] = gjk_simplex.vertex[i];
   polytope.vertex_count = gjk_simplex.size;
   auto& vertex = polytope.vertices;
 
@@ -270,7 +273,8 @@ EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
           drop = f;
         }
       }
-      for (int i = drop; i < 3; ++i) vertex[i] = vertex[i + 1];
+      for (int i = drop; i < 3; ++i)
+        vertex[i] = vertex[i + 1];
       polytope.vertex_count = 3;
     }
   }
@@ -278,8 +282,8 @@ EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
   // Grow a point or a segment toward a tetrahedron. A direction in which A - B has no extent
   // beyond the origin is one the cores can be separated along at zero depth: that is the answer.
   if (polytope.vertex_count == 1) {
-    static const std::array<Vector3d, 6> kAxes = {Vector3d::UnitX(),  -Vector3d::UnitX(),
-                                                  Vector3d::UnitY(),  -Vector3d::UnitY(),
+    static const std::array<Vector3d, 6> kAxes = {Vector3d::UnitX(), -Vector3d::UnitX(),
+                                                  Vector3d::UnitY(), -Vector3d::UnitY(),
                                                   Vector3d::UnitZ(), -Vector3d::UnitZ()};
     for (const Vector3d& axis : kAxes) {
       SupportVertex w;
@@ -316,8 +320,8 @@ EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
     const Vector3d n = (vertex[1].w - vertex[0].w).cross(vertex[2].w - vertex[0].w);
     const double n_norm = n.norm();
     if (!(n_norm > 0.0))
-      return touching(gjk_simplex, orthogonal((vertex[1].w - vertex[0].w).normalized()),
-                      iterations, DistanceStatus::Degenerate);
+      return touching(gjk_simplex, orthogonal((vertex[1].w - vertex[0].w).normalized()), iterations,
+                      DistanceStatus::Degenerate);
     const Vector3d direction = n / n_norm;
     SupportVertex w;
     difference.support(direction, w);
@@ -332,7 +336,8 @@ EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
   // Rounding of a plane test is ~1e-16 of the coordinates; 1e-11 of the size is far above it and
   // far below any depth of interest.
   double size = 0.0;
-  for (int i = 0; i < 4; ++i) size = std::max(size, vertex[i].w.norm());
+  for (int i = 0; i < 4; ++i)
+    size = std::max(size, vertex[i].w.norm());
   polytope.coplanar_tolerance = 1e-11 * size;
 
   // The tetrahedron's four faces, each oriented away from its opposite vertex.

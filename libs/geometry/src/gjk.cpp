@@ -23,7 +23,9 @@ constexpr double kFlatTetrahedronRatio = 1e-12;
 
 // Strictly the same sign; a zero is never "the same" so that the boundary cases go to the
 // lower-dimensional sub-simplex, whose answer is then exact.
-inline bool sameSign(double a, double b) { return (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0); }
+inline bool sameSign(double a, double b) {
+  return (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0);
+}
 
 /// A sub-simplex of the current simplex (indices into it), with the barycentric coordinates of
 /// its point closest to the origin and that point's squared norm.
@@ -127,7 +129,8 @@ SubSimplex closestOnTetrahedron(const Vector3d* w) {
       sameSign(total, partial[2]) && sameSign(total, partial[3])) {
     best.count = 4;
     best.index = {0, 1, 2, 3};
-    for (int f = 0; f < 4; ++f) best.lambda[f] = partial[f] / total;
+    for (int f = 0; f < 4; ++f)
+      best.lambda[f] = partial[f] / total;
     best.distance_squared = 0.0;
     return best;
   }
@@ -142,7 +145,8 @@ SubSimplex closestOnTetrahedron(const Vector3d* w) {
 /// it to `out` (with barycentric coordinates) and returns the point.
 Vector3d reduceSimplex(const Simplex& in, Simplex& out) {
   std::array<Vector3d, 4> w;
-  for (int i = 0; i < in.size; ++i) w[i] = in.vertex[i].w;
+  for (int i = 0; i < in.size; ++i)
+    w[i] = in.vertex[i].w;
   SubSimplex sub;
   switch (in.size) {
     case 1:
@@ -239,7 +243,8 @@ GjkOutcome runGjk(CoreDifference& difference, const DistanceCache& cache,
     // A support point already in the simplex cannot improve it (exact for polytopes, whose
     // supports are vertices): v is as close as it gets.
     bool repeated = false;
-    for (int i = 0; i < simplex->size; ++i) repeated = repeated || (simplex->vertex[i].w == w.w);
+    for (int i = 0; i < simplex->size; ++i)
+      repeated = repeated || (simplex->vertex[i].w == w.w);
     if (repeated) return finish(GjkOutcome::Kind::Separated);
 
     simplex->vertex[simplex->size] = w;

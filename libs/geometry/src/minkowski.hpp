@@ -12,9 +12,9 @@ namespace clearance::geometry::detail {
 
 /// A point of the Minkowski difference with the two support points it came from.
 struct SupportVertex {
-  Eigen::Vector3d w;  ///< a - b
-  Eigen::Vector3d a;  ///< on a's core
-  Eigen::Vector3d b;  ///< on b's core
+  Eigen::Vector3d w;        ///< a - b
+  Eigen::Vector3d a;        ///< on a's core
+  Eigen::Vector3d b;        ///< on b's core
   Eigen::Vector3d b_local;  ///< the same point in b's frame (for the cache)
 };
 
@@ -73,8 +73,8 @@ struct GjkOutcome {
     EarlyExit,     ///< lower_bound exceeds the early-exit distance (margins included)
   };
   Kind kind = Kind::Separated;
-  Simplex simplex;          ///< reduced: its closest point to the origin is `closest`
-  Eigen::Vector3d closest;  ///< closest point of A - B found (upper bound of core distance)
+  Simplex simplex;           ///< reduced: its closest point to the origin is `closest`
+  Eigen::Vector3d closest;   ///< closest point of A - B found (upper bound of core distance)
   double lower_bound = 0.0;  ///< of the core distance, for EarlyExit
   int iterations = 0;        ///< support queries
 };

@@ -30,7 +30,8 @@ class Tokens {
       lines_.push_back(line);
       std::istringstream words(line);
       std::string word;
-      while (words >> word) tokens_.push_back({word, number});
+      while (words >> word)
+        tokens_.push_back({word, number});
     }
   }
 
@@ -42,7 +43,8 @@ class Tokens {
 
   [[noreturn]] void fail(const std::string& expected) const {
     const std::string got = done() ? "the end of the file" : "'" + tokens_[next_].text + "'";
-    throw GeometryError(path_ + ":" + std::to_string(line()) + ": expected " + expected + ", got " + got);
+    throw GeometryError(path_ + ":" + std::to_string(line()) + ": expected " + expected + ", got " +
+                        got);
   }
 
   double number(const std::string& what) {
@@ -51,7 +53,8 @@ class Tokens {
     char* end = nullptr;
     errno = 0;
     const double value = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || !std::isfinite(value)) fail(what + " (a finite number)");
+    if (end == text.c_str() || *end != '\0' || !std::isfinite(value))
+      fail(what + " (a finite number)");
     ++next_;
     return value;
   }
@@ -129,7 +132,8 @@ StpBvDescription readStpBvDescription(const std::string& path) {
     small.radius = in.number(what + " radius");
     small.center = in.vector(what + " centre");
     const long cones = in.integer(what + " number of cone limits", 0);
-    for (long k = 0; k < cones; ++k) small.cones.push_back(readCone(in, what + " cone " + std::to_string(k)));
+    for (long k = 0; k < cones; ++k)
+      small.cones.push_back(readCone(in, what + " cone " + std::to_string(k)));
     d.small_spheres.push_back(std::move(small));
   }
   const long big_count = in.integer("the number of big spheres", 0);
@@ -138,8 +142,10 @@ StpBvDescription readStpBvDescription(const std::string& path) {
     StpBvBigSphere big;
     big.radius = in.number(what + " radius");
     big.center = in.vector(what + " centre");
-    for (int k = 0; k < 3; ++k) big.vertices[static_cast<std::size_t>(k)] = in.vector(what + " vertex " + std::to_string(k));
-    for (int k = 0; k < 3; ++k) big.planes[static_cast<std::size_t>(k)] = readPlane(in, what + " plane " + std::to_string(k));
+    for (int k = 0; k < 3; ++k)
+      big.vertices[static_cast<std::size_t>(k)] = in.vector(what + " vertex " + std::to_string(k));
+    for (int k = 0; k < 3; ++k)
+      big.planes[static_cast<std::size_t>(k)] = readPlane(in, what + " plane " + std::to_string(k));
     d.big_spheres.push_back(big);
   }
   const long torus_count = in.integer("the number of tori", 0);
@@ -251,13 +257,15 @@ std::vector<Eigen::Vector3d> readPolyhedronPoints(const std::string& path) {
   in.integer("the number of ridges", 0);
   std::vector<Eigen::Vector3d> points;
   points.reserve(static_cast<std::size_t>(point_count));
-  for (long i = 0; i < point_count; ++i) points.push_back(in.vector("point " + std::to_string(i)));
+  for (long i = 0; i < point_count; ++i)
+    points.push_back(in.vector("point " + std::to_string(i)));
 
   std::vector<bool> used(points.size(), false);
   auto use = [&](long index, int line) {
     if (index < 0 || index >= point_count)
-      throw GeometryError(path + ":" + std::to_string(line) + ": facet vertex " + std::to_string(index) +
-                          " is not a point index in [0, " + std::to_string(point_count) + ")");
+      throw GeometryError(path + ":" + std::to_string(line) + ": facet vertex " +
+                          std::to_string(index) + " is not a point index in [0, " +
+                          std::to_string(point_count) + ")");
     used[static_cast<std::size_t>(index)] = true;
   };
   // Facet index lines "3 i j k" follow the points in both kinds of file that have them.
@@ -267,7 +275,8 @@ std::vector<Eigen::Vector3d> readPolyhedronPoints(const std::string& path) {
     char* end = nullptr;
     const std::string& first_line = in.lines()[static_cast<std::size_t>(in.line() - 1)];
     const long count = std::strtol(first_line.c_str(), &end, 10);
-    index_lines = end != first_line.c_str() && count == 3 && first_line.find(':') == std::string::npos;
+    index_lines =
+        end != first_line.c_str() && count == 3 && first_line.find(':') == std::string::npos;
     in.seek(start);
   }
   if (index_lines) {
@@ -295,13 +304,15 @@ std::vector<Eigen::Vector3d> readPolyhedronPoints(const std::string& path) {
         char* end = nullptr;
         const long index = std::strtol(word.c_str() + 1, &end, 10);
         if (end == word.c_str() + 1)
-          throw GeometryError(path + ":" + std::to_string(l + 1) + ": expected a point id pN, got '" + word + "'");
+          throw GeometryError(path + ":" + std::to_string(l + 1) +
+                              ": expected a point id pN, got '" + word + "'");
         use(index, static_cast<int>(l + 1));
       }
     }
     if (facets == 0)
-      throw GeometryError(path + ":" + std::to_string(in.line()) +
-                          ": expected facets, as '3 i j k' lines or '- vertices: pA (vX) ...' blocks");
+      throw GeometryError(
+          path + ":" + std::to_string(in.line()) +
+          ": expected facets, as '3 i j k' lines or '- vertices: pA (vX) ...' blocks");
   }
   std::vector<Eigen::Vector3d> vertices;
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -327,8 +338,8 @@ std::vector<Eigen::Vector3d> readPointsText(const std::string& path) {
     std::string extra;
     if (!(words >> x >> y >> z) || (words >> extra) || !std::isfinite(x) || !std::isfinite(y) ||
         !std::isfinite(z))
-      throw GeometryError(path + ":" + std::to_string(number) + ": expected 'x y z' (three finite numbers), got '" +
-                          line + "'");
+      throw GeometryError(path + ":" + std::to_string(number) +
+                          ": expected 'x y z' (three finite numbers), got '" + line + "'");
     points.emplace_back(x, y, z);
   }
   if (points.empty()) throw GeometryError(path + ": no points (expected 'x y z' lines)");

@@ -44,7 +44,9 @@ Eigen::Vector3d Sphere::coreSupport(const Eigen::Vector3d& /*direction*/,
   return Eigen::Vector3d::Zero();
 }
 
-BoundingSphere Sphere::boundingSphere() const { return {Eigen::Vector3d::Zero(), radius_}; }
+BoundingSphere Sphere::boundingSphere() const {
+  return {Eigen::Vector3d::Zero(), radius_};
+}
 
 // ---------------------------------------------------------------------------------------------
 // Capsule
@@ -78,7 +80,9 @@ Eigen::Vector3d Box::coreSupport(const Eigen::Vector3d& direction, SupportHint& 
                          direction.z() >= 0.0 ? half_sizes_.z() : -half_sizes_.z());
 }
 
-BoundingSphere Box::boundingSphere() const { return {Eigen::Vector3d::Zero(), half_sizes_.norm()}; }
+BoundingSphere Box::boundingSphere() const {
+  return {Eigen::Vector3d::Zero(), half_sizes_.norm()};
+}
 
 // ---------------------------------------------------------------------------------------------
 // ConvexPolytope
@@ -116,10 +120,12 @@ void ConvexPolytope::build(const std::vector<Eigen::Vector3d>& points,
   std::vector<int> new_index(points.size(), triangles.empty() ? 0 : -1);
   if (triangles.empty()) {
     vertices_ = points;
-    for (int i = 0; i < point_count; ++i) new_index[i] = i;
+    for (int i = 0; i < point_count; ++i)
+      new_index[i] = i;
   } else {
     for (const auto& triangle : triangles)
-      for (int index : triangle) new_index[index] = 0;
+      for (int index : triangle)
+        new_index[index] = 0;
     for (int i = 0; i < point_count; ++i)
       if (new_index[i] == 0) {
         new_index[i] = static_cast<int>(vertices_.size());

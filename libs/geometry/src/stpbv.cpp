@@ -52,8 +52,8 @@ Ball ballOf3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Ve
       if (candidate.radius2 > best.radius2) best = candidate;
     return best;
   }
-  const Eigen::Vector3d offset = (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) /
-                                 (2.0 * n2);
+  const Eigen::Vector3d offset =
+      (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2.0 * n2);
   return {a + offset, offset.squaredNorm()};
 }
 
@@ -108,7 +108,8 @@ constexpr double kMergeCenterTolerance = 1e-12;
 
 int findRoot(std::vector<int>& parent, int i) {
   while (parent[static_cast<std::size_t>(i)] != i) {
-    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    parent[static_cast<std::size_t>(i)] =
+        parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
     i = parent[static_cast<std::size_t>(i)];
   }
   return i;
@@ -116,7 +117,8 @@ int findRoot(std::vector<int>& parent, int i) {
 
 Eigen::Vector3d unit(const Eigen::Vector3d& v, const std::string& what) {
   const double n = v.norm();
-  if (!(n > 0.0) || !std::isfinite(n)) throw GeometryError("StpBv: " + what + " is not a direction");
+  if (!(n > 0.0) || !std::isfinite(n))
+    throw GeometryError("StpBv: " + what + " is not a direction");
   return v / n;
 }
 
@@ -128,7 +130,8 @@ BoundingSphere smallestEnclosingSphere(const std::vector<Eigen::Vector3d>& point
   std::mt19937 shuffle_engine(12345u);  // fixed seed: the result is deterministic
   std::shuffle(p.begin(), p.end(), shuffle_engine);
   double scale2 = 0.0;
-  for (const auto& q : p) scale2 = std::max(scale2, (q - p.front()).squaredNorm());
+  for (const auto& q : p)
+    scale2 = std::max(scale2, (q - p.front()).squaredNorm());
   scale2 = std::max(scale2, 1e-300);
   Ball ball{p.front(), 0.0};
   for (std::size_t i = 1; i < p.size(); ++i) {
@@ -149,7 +152,8 @@ BoundingSphere smallestEnclosingSphere(const std::vector<Eigen::Vector3d>& point
   }
   // Guard against rounding: the radius covers every point exactly.
   double radius2 = ball.radius2;
-  for (const auto& q : p) radius2 = std::max(radius2, (q - ball.center).squaredNorm());
+  for (const auto& q : p)
+    radius2 = std::max(radius2, (q - ball.center).squaredNorm());
   return BoundingSphere{ball.center, std::sqrt(radius2)};
 }
 
@@ -162,7 +166,8 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
   IdMap ids;
   ids.small_count = static_cast<int>(d.small_spheres.size());
   ids.big_count = static_cast<int>(d.big_spheres.size());
-  for (const auto& t : d.tori) ids.real_torus_count += t.real ? 1 : 0;
+  for (const auto& t : d.tori)
+    ids.real_torus_count += t.real ? 1 : 0;
   const int total = ids.total();
   auto check_id = [&](int id, const std::string& where) {
     if (id < 0 || id >= total)
@@ -178,7 +183,8 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
   std::iota(parent.begin(), parent.end(), 0);
   for (int b = 0; b < ids.big_count; ++b) {
     const auto& big = d.big_spheres[static_cast<std::size_t>(b)];
-    if (!(big.radius > d.r)) throw GeometryError("StpBv: big sphere " + std::to_string(b) + " has radius <= r");
+    if (!(big.radius > d.r))
+      throw GeometryError("StpBv: big sphere " + std::to_string(b) + " has radius <= r");
     for (const auto& plane : big.planes) {
       check_id(plane.neighbour, "big sphere " + std::to_string(b));
       const int other = plane.neighbour - ids.small_count;
@@ -196,19 +202,26 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
       ids.big_to_merged[static_cast<std::size_t>(root)] = ids.merged_count++;
       merged_first_triangle.push_back(b);
     }
-    ids.big_to_merged[static_cast<std::size_t>(b)] = ids.big_to_merged[static_cast<std::size_t>(root)];
+    ids.big_to_merged[static_cast<std::size_t>(b)] =
+        ids.big_to_merged[static_cast<std::size_t>(root)];
   }
   merged_big_sphere_count_ = ids.merged_count;
   real_torus_count_ = ids.real_torus_count;
 
-  patches_.reserve(static_cast<std::size_t>(ids.small_count + ids.merged_count + ids.real_torus_count));
+  patches_.reserve(
+      static_cast<std::size_t>(ids.small_count + ids.merged_count + ids.real_torus_count));
   // Small spheres: inside every cone.
   for (int s = 0; s < ids.small_count; ++s) {
     const auto& small = d.small_spheres[static_cast<std::size_t>(s)];
-    if (!small.center.allFinite()) throw GeometryError("StpBv: small sphere " + std::to_string(s) + " has a non-finite centre");
-    Patch patch{small.center, Eigen::Vector3d::Zero(), 0.0, 0.0,
+    if (!small.center.allFinite())
+      throw GeometryError("StpBv: small sphere " + std::to_string(s) + " has a non-finite centre");
+    Patch patch{small.center,
+                Eigen::Vector3d::Zero(),
+                0.0,
+                0.0,
                 static_cast<std::int32_t>(limits_.size()),
-                static_cast<std::int32_t>(small.cones.size()), Kind::kSmallSphere};
+                static_cast<std::int32_t>(small.cones.size()),
+                Kind::kSmallSphere};
     for (const auto& cone : small.cones) {
       check_id(cone.neighbour, "small sphere " + std::to_string(s));
       limits_.push_back({unit(cone.axis, "a cone axis of small sphere " + std::to_string(s)),
@@ -218,15 +231,22 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
   }
   // Merged big spheres: the positive side of every plane that leads out of the merged face.
   for (int m = 0; m < ids.merged_count; ++m) {
-    const auto& first = d.big_spheres[static_cast<std::size_t>(merged_first_triangle[static_cast<std::size_t>(m)])];
-    Patch patch{first.center, Eigen::Vector3d::Zero(), first.radius - d.r, 0.0,
-                static_cast<std::int32_t>(limits_.size()), 0, Kind::kBigSphere};
+    const auto& first =
+        d.big_spheres[static_cast<std::size_t>(merged_first_triangle[static_cast<std::size_t>(m)])];
+    Patch patch{first.center,
+                Eigen::Vector3d::Zero(),
+                first.radius - d.r,
+                0.0,
+                static_cast<std::int32_t>(limits_.size()),
+                0,
+                Kind::kBigSphere};
     for (int b = 0; b < ids.big_count; ++b) {
       if (ids.big_to_merged[static_cast<std::size_t>(b)] != m) continue;
       for (const auto& plane : d.big_spheres[static_cast<std::size_t>(b)].planes) {
         const int next = ids.toRuntime(plane.neighbour);
         if (next == ids.small_count + m) continue;  // internal diagonal of the merged face
-        limits_.push_back({unit(plane.normal, "a plane normal of big sphere " + std::to_string(b)), 0.0, next});
+        limits_.push_back(
+            {unit(plane.normal, "a plane normal of big sphere " + std::to_string(b)), 0.0, next});
         ++patch.limit_count;
       }
     }
@@ -236,14 +256,20 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
   // limits -axis·v >= -cos and -normal·v >= 0.
   for (std::size_t t = 0; t < d.tori.size(); ++t) {
     const auto& torus = d.tori[t];
-    for (const auto& cone : torus.cones) check_id(cone.neighbour, "torus " + std::to_string(t));
-    for (const auto& plane : torus.planes) check_id(plane.neighbour, "torus " + std::to_string(t));
+    for (const auto& cone : torus.cones)
+      check_id(cone.neighbour, "torus " + std::to_string(t));
+    for (const auto& plane : torus.planes)
+      check_id(plane.neighbour, "torus " + std::to_string(t));
     if (!torus.real) continue;
     if (!(torus.sphere_radius > d.r) || !(torus.circle_radius >= 0.0))
       throw GeometryError("StpBv: torus " + std::to_string(t) + " has invalid radii");
-    Patch patch{torus.center, unit(torus.axis, "the axis of torus " + std::to_string(t)),
-                torus.sphere_radius - d.r, torus.circle_radius,
-                static_cast<std::int32_t>(limits_.size()), 4, Kind::kTorus};
+    Patch patch{torus.center,
+                unit(torus.axis, "the axis of torus " + std::to_string(t)),
+                torus.sphere_radius - d.r,
+                torus.circle_radius,
+                static_cast<std::int32_t>(limits_.size()),
+                4,
+                Kind::kTorus};
     for (const auto& cone : torus.cones)
       limits_.push_back({-unit(cone.axis, "a cone axis of torus " + std::to_string(t)),
                          -cone.cos_angle, ids.toRuntime(cone.neighbour)});
@@ -262,7 +288,8 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
   if (sphere.radius > rho) {
     double radius = 0.0;
     for (const auto& patch : patches_)
-      radius = std::max(radius, (patch.center - sphere.center).norm() + patch.circle_radius + patch.core_radius);
+      radius = std::max(
+          radius, (patch.center - sphere.center).norm() + patch.circle_radius + patch.core_radius);
     sphere.radius = radius;
   }
   sphere.radius += d.r;
@@ -272,7 +299,8 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
 std::vector<Eigen::Vector3d> StpBv::vertices() const {
   std::vector<Eigen::Vector3d> out;
   out.reserve(description_.small_spheres.size());
-  for (const auto& s : description_.small_spheres) out.push_back(s.center);
+  for (const auto& s : description_.small_spheres)
+    out.push_back(s.center);
   return out;
 }
 
@@ -294,7 +322,8 @@ double StpBv::largestSagitta() const {
   // A torus bulges over its edge by the sagitta of its generating arc, rho - circle radius (at
   // most its faces' sagitta; it matters alone for a spindle, which has no face).
   for (const auto& torus : description_.tori)
-    if (torus.real) largest = std::max(largest, torus.sphere_radius - description_.r - torus.circle_radius);
+    if (torus.real)
+      largest = std::max(largest, torus.sphere_radius - description_.r - torus.circle_radius);
   return std::max(largest, 0.0);
 }
 

@@ -13,12 +13,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <deque>
 #include <map>
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "clearance/geometry/convex_hull.hpp"
@@ -49,50 +49,70 @@ std::string str(double value) {
 }
 
 struct Face {
-  Eigen::Vector3d center;       ///< ball centre, at rho from every vertex
-  std::vector<int> members;     ///< every point on the sphere (within tolerance)
-  std::vector<int> polygon;     ///< the face's vertices, CCW seen from outside
+  Eigen::Vector3d center;    ///< ball centre, at rho from every vertex
+  std::vector<int> members;  ///< every point on the sphere (within tolerance)
+  std::vector<int> polygon;  ///< the face's vertices, CCW seen from outside
+  /// Across polygon edge k (polygon[k] -> polygon[k+1]): the neighbour face and the index of the
+  /// same edge, reversed, in its polygon.
+  std::vector<int> twin_face;
+  std::vector<int> twin_edge;
 };
 
-using DirectedEdge = std::pair<int, int>;
+/// A directed face edge (u, v) and the side of the points' plane its face's centre is on. For a
+/// flat point set the same pair of points bounds two faces on each side (the top and bottom
+/// surfaces), so the side tells them apart; for a solid set the side is always 0.
+using EdgeKey = std::tuple<int, int, int>;
 
 class BallHullWrapper {
  public:
+  /// `plane_normal` is the normal of the points' plane for a flat set, zero otherwise.
   BallHullWrapper(const std::vector<Eigen::Vector3d>& points, double rho,
-                  const Eigen::Vector3d& enclosing_center, double relative_tolerance)
-      : p_(points), rho_(rho), inner_(enclosing_center), tolerance_(relative_tolerance) {}
+                  const Eigen::Vector3d& enclosing_center, const Eigen::Vector3d& plane_normal,
+                  double relative_tolerance)
+      : p_(points),
+        rho_(rho),
+        inner_(enclosing_center),
+        plane_normal_(plane_normal),
+        tolerance_(relative_tolerance) {}
 
-  /// Runs the gift-wrapping; afterwards faces() holds every face and owner() every directed edge.
+  /// Runs the gift-wrapping; afterwards faces() holds every face with its neighbours.
   void run() {
     addFace(firstFace());
-    std::deque<std::pair<int, std::size_t>> pending;  // (face, polygon edge index)
+    std::deque<std::pair<int, int>> pending;  // (face, polygon edge index)
     auto push_edges = [&](int f) {
       for (std::size_t k = 0; k < faces_[static_cast<std::size_t>(f)].polygon.size(); ++k)
-        pending.emplace_back(f, k);
+        pending.emplace_back(f, static_cast<int>(k));
     };
     push_edges(0);
     while (!pending.empty()) {
       const auto [f, k] = pending.front();
       pending.pop_front();
-      const std::vector<int>& polygon = faces_[static_cast<std::size_t>(f)].polygon;
-      const int u = polygon[k];
-      const int v = polygon[(k + 1) % polygon.size()];
-      if (owner_.count({v, u}) != 0) continue;  // the neighbour is known
-      Face next = rotateAcross(faces_[static_cast<std::size_t>(f)], u, v);
-      const int g = addFace(std::move(next));
-      if (owner_.count({v, u}) == 0 || owner_.at({v, u}) != g)
+      if (face(f).twin_face[static_cast<std::size_t>(k)] >= 0) continue;  // already paired
+      const std::vector<int>& polygon = face(f).polygon;
+      const int u = polygon[static_cast<std::size_t>(k)];
+      const int v = polygon[(static_cast<std::size_t>(k) + 1) % polygon.size()];
+      Face next = rotateAcross(face(f), u, v);
+      const EdgeKey back{v, u, sideOf(next.center)};
+      const bool known = edge_index_.count(back) != 0;
+      const int g = known ? edge_index_.at(back).first : addFace(std::move(next));
+      if (edge_index_.count(back) == 0 || edge_index_.at(back).first != g)
         throw GeometryError("buildStpBv: the face across edge (" + std::to_string(u) + ", " +
-                            std::to_string(v) + ") does not contain it (ball-hull tolerance " + str(tolerance_) + ")");
-      push_edges(g);
+                            std::to_string(v) + ") does not contain it (co-sphericity tolerance " +
+                            str(tolerance_) + ")");
+      const int k_back = edge_index_.at(back).second;
+      if (face(g).twin_face[static_cast<std::size_t>(k_back)] >= 0)
+        throw GeometryError("buildStpBv: edge (" + std::to_string(v) + ", " + std::to_string(u) +
+                            ") has two neighbours (co-sphericity tolerance " + str(tolerance_) +
+                            ")");
+      faces_[static_cast<std::size_t>(f)].twin_face[static_cast<std::size_t>(k)] = g;
+      faces_[static_cast<std::size_t>(f)].twin_edge[static_cast<std::size_t>(k)] = k_back;
+      faces_[static_cast<std::size_t>(g)].twin_face[static_cast<std::size_t>(k_back)] = f;
+      faces_[static_cast<std::size_t>(g)].twin_edge[static_cast<std::size_t>(k_back)] = k;
+      if (!known) push_edges(g);
     }
-    for (const auto& [edge, face] : owner_)
-      if (owner_.count({edge.second, edge.first}) == 0)
-        throw GeometryError("buildStpBv: the ball hull is not closed at edge (" +
-                            std::to_string(edge.first) + ", " + std::to_string(edge.second) + ")");
   }
 
   const std::vector<Face>& faces() const { return faces_; }
-  const std::map<DirectedEdge, int>& owner() const { return owner_; }
 
  private:
   /// Every point within rho (1 + tolerance) of `center`; throws otherwise.
@@ -112,8 +132,10 @@ class BallHullWrapper {
     face.center = center;
     const double on_sphere = rho_ * (1.0 - tolerance_);
     for (std::size_t q = 0; q < p_.size(); ++q) {
-      const bool is_forced = std::find(forced.begin(), forced.end(), static_cast<int>(q)) != forced.end();
-      if (is_forced || (p_[q] - center).norm() >= on_sphere) face.members.push_back(static_cast<int>(q));
+      const bool is_forced =
+          std::find(forced.begin(), forced.end(), static_cast<int>(q)) != forced.end();
+      if (is_forced || (p_[q] - center).norm() >= on_sphere)
+        face.members.push_back(static_cast<int>(q));
     }
     // Gnomonic projection about the direction from the centre toward the points' enclosing
     // centre: every member is within 90 degrees of it (the members lie in a cap of chord radius
@@ -135,48 +157,54 @@ class BallHullWrapper {
       return pa.x() < pb.x() || (pa.x() == pb.x() && pa.y() < pb.y());
     });
     auto cross = [&](int o, int a, int b) {
-      const Eigen::Vector2d oa = planar[static_cast<std::size_t>(a)] - planar[static_cast<std::size_t>(o)];
-      const Eigen::Vector2d ob = planar[static_cast<std::size_t>(b)] - planar[static_cast<std::size_t>(o)];
+      const Eigen::Vector2d oa =
+          planar[static_cast<std::size_t>(a)] - planar[static_cast<std::size_t>(o)];
+      const Eigen::Vector2d ob =
+          planar[static_cast<std::size_t>(b)] - planar[static_cast<std::size_t>(o)];
       return oa.x() * ob.y() - oa.y() * ob.x();
     };
     std::vector<int> chain(2 * order.size() + 1);
     std::size_t k = 0;
     for (int index : order) {
-      while (k >= 2 && cross(chain[k - 2], chain[k - 1], index) <= kPolygonCollinearTolerance) --k;
+      while (k >= 2 && cross(chain[k - 2], chain[k - 1], index) <= kPolygonCollinearTolerance)
+        --k;
       chain[k++] = index;
     }
     const std::size_t lower = k + 1;
     for (auto it = order.rbegin() + 1; it != order.rend(); ++it) {
-      while (k >= lower && cross(chain[k - 2], chain[k - 1], *it) <= kPolygonCollinearTolerance) --k;
+      while (k >= lower && cross(chain[k - 2], chain[k - 1], *it) <= kPolygonCollinearTolerance)
+        --k;
       chain[k++] = *it;
     }
     chain.resize(k - 1);
     if (chain.size() < 3)
       throw GeometryError("buildStpBv: internal error, a ball-hull face has fewer than 3 corners");
-    for (int c : chain) face.polygon.push_back(face.members[static_cast<std::size_t>(c)]);
+    for (int c : chain)
+      face.polygon.push_back(face.members[static_cast<std::size_t>(c)]);
     return face;
+  }
+
+  const Face& face(int f) const { return faces_[static_cast<std::size_t>(f)]; }
+
+  int sideOf(const Eigen::Vector3d& center) const {
+    const double offset = (center - inner_).dot(plane_normal_);
+    return offset > 0.0 ? 1 : (offset < 0.0 ? -1 : 0);
   }
 
   int addFace(Face face) {
     const int id = static_cast<int>(faces_.size());
     const std::size_t n = face.polygon.size();
+    const int side = sideOf(face.center);
+    face.twin_face.assign(n, -1);
+    face.twin_edge.assign(n, -1);
     for (std::size_t k = 0; k < n; ++k) {
-      const DirectedEdge edge{face.polygon[k], face.polygon[(k + 1) % n]};
-      if (owner_.count(edge) != 0) {
-        const Face& other = faces_[static_cast<std::size_t>(owner_.at(edge))];
-        std::fprintf(stderr, "conflict: existing %d centre %g %g %g poly", owner_.at(edge), other.center.x(), other.center.y(), other.center.z());
-        for (int m : other.polygon) std::fprintf(stderr, " %d", m);
-        std::fprintf(stderr, "\n new centre %g %g %g poly", face.center.x(), face.center.y(), face.center.z());
-        for (int m : face.polygon) std::fprintf(stderr, " %d", m);
-        std::fprintf(stderr, " members %zu\n", face.members.size());
-        for (size_t f = 0; f < faces_.size(); ++f) { std::fprintf(stderr, " face %zu: c %g %g %g:", f, faces_[f].center.x(), faces_[f].center.y(), faces_[f].center.z()); for (int m : faces_[f].polygon) std::fprintf(stderr, " %d", m); std::fprintf(stderr, "\n"); }
-      }
-      if (owner_.count(edge) != 0)
-        throw GeometryError("buildStpBv: two ball-hull faces claim edge (" +
-                            std::to_string(edge.first) + ", " + std::to_string(edge.second) +
-                            "); the points are co-spherical to about the tolerance " +
-                            str(tolerance_));
-      owner_[edge] = id;
+      const EdgeKey edge{face.polygon[k], face.polygon[(k + 1) % n], side};
+      if (edge_index_.count(edge) != 0)
+        throw GeometryError(
+            "buildStpBv: two ball-hull faces claim edge (" + std::to_string(std::get<0>(edge)) +
+            ", " + std::to_string(std::get<1>(edge)) +
+            "); the points are co-spherical to about the tolerance " + str(tolerance_));
+      edge_index_[edge] = {id, static_cast<int>(k)};
     }
     faces_.push_back(std::move(face));
     return id;
@@ -230,7 +258,8 @@ class BallHullWrapper {
 
   Face rotateAcross(const Face& face, int u, int v) const {
     Eigen::Vector3d inside = Eigen::Vector3d::Zero();
-    for (int m : face.polygon) inside += p_[static_cast<std::size_t>(m)];
+    for (int m : face.polygon)
+      inside += p_[static_cast<std::size_t>(m)];
     inside /= static_cast<double>(face.polygon.size());
     const Eigen::Vector3d center = rotateAboutEdge(u, v, face.center, inside, face.members);
     return makeFace(center, {u, v});
@@ -291,12 +320,14 @@ class BallHullWrapper {
   const std::vector<Eigen::Vector3d>& p_;
   const double rho_;
   const Eigen::Vector3d inner_;
+  const Eigen::Vector3d plane_normal_;
   const double tolerance_;
   std::vector<Face> faces_;
-  std::map<DirectedEdge, int> owner_;
+  std::map<EdgeKey, std::pair<int, int>> edge_index_;  // -> (face, polygon edge index)
 };
 
-StpBvConeLimit cone(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double rho, int neighbour) {
+StpBvConeLimit cone(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double rho,
+                    int neighbour) {
   const double l = (from - to).norm();
   return StpBvConeLimit{neighbour, l / (2.0 * rho), (from - to) / l};
 }
@@ -330,62 +361,73 @@ void buildSpindle(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double rho
 
 /// Patches of a ball hull given by its faces: small spheres of the used vertices, fan
 /// triangulated big spheres, a real torus per edge and a degenerate one per fan diagonal.
-void buildPatches(const std::vector<Eigen::Vector3d>& p, double rho,
-                  const std::vector<Face>& faces, const std::map<DirectedEdge, int>& owner,
+void buildPatches(const std::vector<Eigen::Vector3d>& p, double rho, const std::vector<Face>& faces,
                   StpBvDescription& d, StpBvBuildReport& report) {
   // Small-sphere ids of the vertices on some face, in input order.
   std::vector<int> small_id(p.size(), -1);
   for (const auto& face : faces)
-    for (int v : face.polygon) small_id[static_cast<std::size_t>(v)] = 0;
+    for (int v : face.polygon)
+      small_id[static_cast<std::size_t>(v)] = 0;
   int small_count = 0;
   for (auto& id : small_id)
     if (id == 0) id = small_count++;
-  // Real tori: one per undirected edge, numbered in the order the faces list them.
-  std::map<DirectedEdge, int> torus_of;  // keyed by (min, max)
-  std::vector<DirectedEdge> torus_edges;  // (u, v) as the first face lists it
-  for (const auto& face : faces)
-    for (std::size_t k = 0; k < face.polygon.size(); ++k) {
-      const int u = face.polygon[k];
-      const int v = face.polygon[(k + 1) % face.polygon.size()];
-      const DirectedEdge key{std::min(u, v), std::max(u, v)};
-      if (torus_of.count(key) == 0) {
-        torus_of[key] = static_cast<int>(torus_edges.size());
-        torus_edges.emplace_back(u, v);
-      }
+  // Real tori: one per pair of twin face edges, numbered in the order the faces list them.
+  // torus_of[f][k] is the torus of face f's edge k; torus_edge[t] = (face, edge) listing it first.
+  std::vector<std::vector<int>> torus_of(faces.size());
+  std::vector<std::pair<int, int>> torus_edge;
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    torus_of[f].assign(faces[f].polygon.size(), -1);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (std::size_t k = 0; k < faces[f].polygon.size(); ++k) {
+      if (torus_of[f][k] >= 0) continue;
+      const int t = static_cast<int>(torus_edge.size());
+      torus_of[f][k] = t;
+      torus_of[static_cast<std::size_t>(faces[f].twin_face[k])]
+              [static_cast<std::size_t>(faces[f].twin_edge[k])] = t;
+      torus_edge.emplace_back(static_cast<int>(f), static_cast<int>(k));
     }
   int big_count = 0;
-  for (const auto& face : faces) big_count += static_cast<int>(face.polygon.size()) - 2;
+  for (const auto& face : faces)
+    big_count += static_cast<int>(face.polygon.size()) - 2;
   const int torus_base = small_count + big_count;
 
   struct Side {
-    int big_sphere;
-    Eigen::Vector3d normal;
+    int big_sphere = -1;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   };
-  std::map<DirectedEdge, Side> side_of;  // boundary edge -> triangle holding it
+  // side_of[f][k]: the triangle of face f that holds its edge k, and that plane's normal.
+  std::vector<std::vector<Side>> side_of(faces.size());
   std::vector<StpBvTorus> degenerate;
+  auto at = [&](int index) -> const Eigen::Vector3d& { return p[static_cast<std::size_t>(index)]; };
   auto unit_normal = [&](const Eigen::Vector3d& c, int a, int b) {
-    return Eigen::Vector3d((p[static_cast<std::size_t>(a)] - c).cross(p[static_cast<std::size_t>(b)] - c).normalized());
+    return Eigen::Vector3d((at(a) - c).cross(at(b) - c).normalized());
   };
-  for (const auto& face : faces) {
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const Face& face = faces[f];
     const std::vector<int>& poly = face.polygon;
     const int m = static_cast<int>(poly.size());
+    side_of[f].resize(poly.size());
     const int first_triangle = small_count + static_cast<int>(d.big_spheres.size());
+    // Fan from poly[0]: triangle k - 1 = (poly[0], poly[k], poly[k+1]), k = 1 .. m-2.
     for (int k = 1; k + 1 < m; ++k) {
       const int id = first_triangle + (k - 1);
-      const std::array<int, 3> corner{poly[0], poly[static_cast<std::size_t>(k)], poly[static_cast<std::size_t>(k + 1)]};
+      const std::array<int, 3> corner_edge{0, k, k + 1};  // polygon index of each corner
       StpBvBigSphere big;
       big.radius = d.R;
       big.center = face.center;
       for (int c = 0; c < 3; ++c) {
-        const int a = corner[static_cast<std::size_t>(c)];
-        const int b = corner[static_cast<std::size_t>((c + 1) % 3)];
-        big.vertices[static_cast<std::size_t>(c)] = p[static_cast<std::size_t>(a)];
+        const int ia = corner_edge[static_cast<std::size_t>(c)];
+        const int ib = corner_edge[static_cast<std::size_t>((c + 1) % 3)];
+        const int a = poly[static_cast<std::size_t>(ia)];
+        const int b = poly[static_cast<std::size_t>(ib)];
+        big.vertices[static_cast<std::size_t>(c)] = at(a);
         const Eigen::Vector3d normal = unit_normal(face.center, a, b);
+        // Polygon edge (ia -> ib) when ib follows ia around the polygon; otherwise a diagonal.
+        const bool boundary = (ia + 1) % m == ib;
         int neighbour = -1;
-        const bool boundary = (c == 1) || (c == 0 && k == 1) || (c == 2 && k + 2 == m);
         if (boundary) {
-          neighbour = torus_base + torus_of.at({std::min(a, b), std::max(a, b)});
-          side_of[{a, b}] = Side{id, normal};
+          neighbour = torus_base + torus_of[f][static_cast<std::size_t>(ia)];
+          side_of[f][static_cast<std::size_t>(ia)] = Side{id, normal};
         } else {
           neighbour = c == 0 ? id - 1 : id + 1;  // the fan's neighbouring triangle
         }
@@ -393,59 +435,59 @@ void buildPatches(const std::vector<Eigen::Vector3d>& p, double rho,
       }
       d.big_spheres.push_back(big);
       if (k >= 2) {  // diagonal (poly[0], poly[k]) between triangles id - 1 and id
-        const Eigen::Vector3d& pa = p[static_cast<std::size_t>(poly[0])];
-        const Eigen::Vector3d& pb = p[static_cast<std::size_t>(poly[static_cast<std::size_t>(k)])];
-        const double l = (pa - pb).norm();
+        const int a = poly[0];
+        const int b = poly[static_cast<std::size_t>(k)];
+        const double l = (at(a) - at(b)).norm();
         StpBvTorus torus;
         torus.real = false;
         torus.circle_radius = std::sqrt(std::max(0.0, rho * rho - l * l / 4.0));
         torus.sphere_radius = d.R;
-        torus.center = (pa + pb) / 2.0;
-        torus.axis = (pa - pb) / l;
-        torus.cones = {cone(pa, pb, rho, small_id[static_cast<std::size_t>(poly[0])]),
-                       cone(pb, pa, rho, small_id[static_cast<std::size_t>(poly[static_cast<std::size_t>(k)])])};
-        torus.planes = {StpBvPlaneLimit{id - 1, unit_normal(face.center, poly[static_cast<std::size_t>(k)], poly[0])},
-                        StpBvPlaneLimit{id, unit_normal(face.center, poly[0], poly[static_cast<std::size_t>(k)])}};
+        torus.center = (at(a) + at(b)) / 2.0;
+        torus.axis = (at(a) - at(b)) / l;
+        torus.cones = {cone(at(a), at(b), rho, small_id[static_cast<std::size_t>(a)]),
+                       cone(at(b), at(a), rho, small_id[static_cast<std::size_t>(b)])};
+        torus.planes = {StpBvPlaneLimit{id - 1, unit_normal(face.center, b, a)},
+                        StpBvPlaneLimit{id, unit_normal(face.center, a, b)}};
         degenerate.push_back(torus);
       }
     }
   }
-  // Real tori and the small spheres' cones toward them.
+  // Small spheres, real tori and the small spheres' cones toward them.
   d.small_spheres.resize(static_cast<std::size_t>(small_count));
   for (std::size_t v = 0; v < p.size(); ++v)
-    if (small_id[v] >= 0) {
-      d.small_spheres[static_cast<std::size_t>(small_id[v])].radius = d.r;
-      d.small_spheres[static_cast<std::size_t>(small_id[v])].center = p[v];
-    }
-  for (std::size_t t = 0; t < torus_edges.size(); ++t) {
-    const auto [u, v] = torus_edges[t];
-    const Eigen::Vector3d& pu = p[static_cast<std::size_t>(u)];
-    const Eigen::Vector3d& pv = p[static_cast<std::size_t>(v)];
-    const double l = (pu - pv).norm();
+    if (small_id[v] >= 0) d.small_spheres[static_cast<std::size_t>(small_id[v])] = {d.r, p[v], {}};
+  for (std::size_t t = 0; t < torus_edge.size(); ++t) {
+    const auto [f, k] = torus_edge[t];
+    const Face& face = faces[static_cast<std::size_t>(f)];
+    const int u = face.polygon[static_cast<std::size_t>(k)];
+    const int v = face.polygon[(static_cast<std::size_t>(k) + 1) % face.polygon.size()];
+    const double l = (at(u) - at(v)).norm();
     StpBvTorus torus;
     torus.real = true;
     torus.circle_radius = std::sqrt(std::max(0.0, rho * rho - l * l / 4.0));
     torus.sphere_radius = d.R;
-    torus.center = (pu + pv) / 2.0;
-    torus.axis = (pu - pv) / l;
+    torus.center = (at(u) + at(v)) / 2.0;
+    torus.axis = (at(u) - at(v)) / l;
     const int su = small_id[static_cast<std::size_t>(u)];
     const int sv = small_id[static_cast<std::size_t>(v)];
-    torus.cones = {cone(pu, pv, rho, su), cone(pv, pu, rho, sv)};
-    const Side& a = side_of.at({u, v});
-    const Side& b = side_of.at({v, u});
-    torus.planes = {StpBvPlaneLimit{a.big_sphere, a.normal}, StpBvPlaneLimit{b.big_sphere, b.normal}};
+    torus.cones = {cone(at(u), at(v), rho, su), cone(at(v), at(u), rho, sv)};
+    const Side& a = side_of[static_cast<std::size_t>(f)][static_cast<std::size_t>(k)];
+    const Side& b = side_of[static_cast<std::size_t>(face.twin_face[static_cast<std::size_t>(k)])]
+                           [static_cast<std::size_t>(face.twin_edge[static_cast<std::size_t>(k)])];
+    torus.planes = {StpBvPlaneLimit{a.big_sphere, a.normal},
+                    StpBvPlaneLimit{b.big_sphere, b.normal}};
     d.tori.push_back(torus);
     const int torus_id = torus_base + static_cast<int>(t);
-    d.small_spheres[static_cast<std::size_t>(su)].cones.push_back(cone(pu, pv, rho, torus_id));
-    d.small_spheres[static_cast<std::size_t>(sv)].cones.push_back(cone(pv, pu, rho, torus_id));
+    d.small_spheres[static_cast<std::size_t>(su)].cones.push_back(
+        cone(at(u), at(v), rho, torus_id));
+    d.small_spheres[static_cast<std::size_t>(sv)].cones.push_back(
+        cone(at(v), at(u), rho, torus_id));
   }
   d.tori.insert(d.tori.end(), degenerate.begin(), degenerate.end());
-  (void)owner;
 
   report.faces = static_cast<int>(faces.size());
-  report.merged_faces = static_cast<int>(
-      std::count_if(faces.begin(), faces.end(), [](const Face& f) { return f.polygon.size() > 3; }));
-  report.degenerate_tori = static_cast<int>(degenerate.size());
+  report.merged_faces = static_cast<int>(std::count_if(
+      faces.begin(), faces.end(), [](const Face& f) { return f.polygon.size() > 3; }));
 }
 
 }  // namespace
@@ -453,14 +495,16 @@ void buildPatches(const std::vector<Eigen::Vector3d>& p, double rho,
 StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& points,
                                        const StpBvOptions& options, StpBvBuildReport* report_out) {
   if (!(options.r > 0.0) || !std::isfinite(options.r))
-    throw GeometryError("buildStpBv: r must be a positive finite length (m), got " + str(options.r));
+    throw GeometryError("buildStpBv: r must be a positive finite length (m), got " +
+                        str(options.r));
   if (!(options.R > options.r) || !std::isfinite(options.R))
     throw GeometryError("buildStpBv: R must be finite and larger than r = " + str(options.r) +
                         ", got " + str(options.R));
   if (points.empty()) throw GeometryError("buildStpBv: no points (expected at least one)");
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!points[i].allFinite())
-      throw GeometryError("buildStpBv: point " + std::to_string(i) + " has a non-finite coordinate");
+      throw GeometryError("buildStpBv: point " + std::to_string(i) +
+                          " has a non-finite coordinate");
 
   StpBvBuildReport report;
   report.R_requested = options.R;
@@ -475,7 +519,8 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
     const double enlarged = options.r + kEnlargedRhoFactor * enclosing.radius;
     const std::string why = "the smallest enclosing radius " + str(enclosing.radius) +
                             " m is at least " + str(kMaxEnclosingRadiusFraction) +
-                            " x (R - r) = " + str(kMaxEnclosingRadiusFraction * (R - options.r)) + " m";
+                            " x (R - r) = " + str(kMaxEnclosingRadiusFraction * (R - options.r)) +
+                            " m";
     if (!options.allow_larger_R)
       throw GeometryError("buildStpBv: the body is too large for R = " + str(R) + " m: " + why +
                           "; use R >= " + str(enlarged) + " m");
@@ -497,7 +542,12 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
     buildSpindle(candidates[0], candidates[1], rho, d);
     report.note += "collinear points: a spindle (two small spheres, two half tori).";
   } else {
-    if (hull.volume <= 0.0) report.note += "coplanar points: faces on both sides of the plane.";
+    Eigen::Vector3d plane_normal = Eigen::Vector3d::Zero();
+    if (hull.volume <= 0.0) {
+      report.note += "coplanar points: faces on both sides of the plane. ";
+      plane_normal =
+          (candidates[1] - candidates[0]).cross(candidates[2] - candidates[0]).normalized();
+    }
     // Co-sphericity is judged with a relative tolerance; points co-spherical to about that
     // tolerance could be judged differently from two faces, so retry with the next tolerance of
     // the ladder when the faces do not close up.
@@ -505,9 +555,11 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
     bool built = false;
     for (const double tolerance : kBallHullToleranceLadder) {
       try {
-        BallHullWrapper wrapper(candidates, rho, enclosing.center, tolerance);
+        BallHullWrapper wrapper(candidates, rho, enclosing.center, plane_normal, tolerance);
         wrapper.run();
-        buildPatches(candidates, rho, wrapper.faces(), wrapper.owner(), d, report);
+        d.big_spheres.clear();
+        d.tori.clear();
+        buildPatches(candidates, rho, wrapper.faces(), d, report);
         if (tolerance != kBallHullToleranceLadder.front())
           report.note += "co-sphericity tolerance " + str(tolerance) + " used. ";
         built = true;

@@ -67,9 +67,10 @@ struct StpBvTorus {
   std::array<StpBvPlaneLimit, 2> planes{};
 };
 
-/// An STP-BV exactly as the reference library's text layout holds it (../shared/data/sch/README.md).
-/// Patch ids are global: small spheres [0, Ns), big-sphere triangles [Ns, Ns + Nb), real tori in
-/// their order of appearance [Ns + Nb, ...); degenerate tori have no id.
+/// An STP-BV exactly as the reference library's text layout holds it
+/// (../shared/data/sch/README.md). Patch ids are global: small spheres [0, Ns), big-sphere
+/// triangles [Ns, Ns + Nb), real tori in their order of appearance [Ns + Nb, ...); degenerate tori
+/// have no id.
 struct StpBvDescription {
   double r = 0.0;  ///< small radius (m)
   double R = 0.0;  ///< big radius (m)

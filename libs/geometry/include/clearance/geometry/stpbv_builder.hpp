@@ -31,7 +31,7 @@ struct StpBvBuildReport {
   int small_spheres = 0;
   int big_spheres = 0;  ///< big-sphere triangles (a merged face counts its triangles)
   int real_tori = 0;
-  int degenerate_tori = 0;  ///< diagonals inside merged faces (written with isReal = 0)
+  int degenerate_tori = 0;        ///< diagonals inside merged faces (written with isReal = 0)
   double enclosing_radius = 0.0;  ///< smallest enclosing sphere of the points (m)
   std::string note;               ///< what was special (degenerate input, R enlarged, ...)
 };

@@ -1,0 +1,137 @@
+// `clearance stpbv`: builds the STP-BV of a body and writes it in the reference text layout.
+//
+//   clearance stpbv (--urdf FILE [--package-path NAME=DIR]... --link LINK | --hull FILE |
+//                    --points FILE) --r R1 --R R2 --out FILE.txt [--mesh FILE.obj] [--json]
+//
+// --urdf: the link's collision points in the link frame; --hull: a qhull `.otp` or `-ch.txt`
+// (its hull vertices); --points: "x y z" lines. Metres, in the file's (link's) frame.
+// Prints the patch counts (`small`, `big` triangles, real `tori`), the R used (a body too large
+// for R gets a larger one, see buildStpBv), the hull volume, the STP-BV volume (inscribed
+// tessellations at two resolutions, Richardson-extrapolated; `volume_error` is the estimate of
+// its error, see stpbv_mesh.hpp) and volume_increase = volume / hull_volume - 1.
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "clearance/geometry/convex_hull.hpp"
+#include "clearance/geometry/sch_io.hpp"
+#include "clearance/geometry/stpbv_builder.hpp"
+#include "clearance/geometry/stpbv_mesh.hpp"
+#include "cli.hpp"
+
+#if __has_include(<clearance/model/urdf_loader.hpp>)
+#include <clearance/model/urdf_loader.hpp>
+#define CLEARANCE_STPBV_HAVE_URDF 1
+#endif
+
+namespace clearance::cli {
+namespace {
+
+/// Tessellation level of the volume estimate (levels 3 and 4 are meshed) and of the OBJ file.
+constexpr int kVolumeSubdivisions = 3;
+
+std::vector<Eigen::Vector3d> pointsFromUrdf(const Args& args) {
+#ifdef CLEARANCE_STPBV_HAVE_URDF
+  model::LoadOptions options;
+  for (const auto& spec : args.all("package-path")) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+      throw UsageError("--package-path expects NAME=DIR, got '" + spec + "'");
+    options.package_paths.add(spec.substr(0, eq), spec.substr(eq + 1));
+  }
+  options.floating_base = false;
+  const std::string link = args.require("link");
+  const model::RobotDescription robot = model::loadUrdf(args.require("urdf"), options);
+  for (const auto& body : robot.bodies)
+    if (body.link == link) {
+      if (body.points.empty())
+        throw UsageError("--link: link '" + link + "' has no collision points");
+      return body.points;
+    }
+  std::string known;
+  for (const auto& body : robot.bodies)
+    known += (known.empty() ? "" : ", ") + body.link;
+  throw UsageError("--link: no link with collision geometry named '" + link + "' (links: " + known +
+                   ")");
+#else
+  (void)args;
+  throw UsageError("--urdf: this build has no URDF loader; use --hull or --points");
+#endif
+}
+
+int runStpBv(const std::vector<std::string>& argv) {
+  const Args args(argv, {"json"},
+                  {"urdf", "package-path", "link", "hull", "points", "r", "R", "out", "mesh"});
+  const int sources =
+      (args.get("urdf") ? 1 : 0) + (args.get("hull") ? 1 : 0) + (args.get("points") ? 1 : 0);
+  if (sources != 1) throw UsageError("give exactly one of --urdf (with --link), --hull, --points");
+  if (args.get("link") && !args.get("urdf")) throw UsageError("--link goes with --urdf");
+
+  std::vector<Eigen::Vector3d> points;
+  std::string source;
+  if (args.get("urdf")) {
+    points = pointsFromUrdf(args);
+    source = args.require("urdf") + "#" + args.require("link");
+  } else if (args.get("hull")) {
+    source = args.require("hull");
+    points = geometry::readPolyhedronPoints(source);
+  } else {
+    source = args.require("points");
+    points = geometry::readPointsText(source);
+  }
+
+  geometry::StpBvOptions options;
+  options.r = args.number("r");
+  options.R = args.number("R");
+  options.allow_larger_R = true;
+  geometry::StpBvBuildReport report;
+  const geometry::StpBv stpbv = geometry::buildStpBv(points, options, &report);
+  const std::string out = args.require("out");
+  geometry::writeStpBvText(stpbv, out);
+  if (const auto mesh = args.get("mesh"))
+    geometry::writeObj(geometry::tessellateStpBv(stpbv, kVolumeSubdivisions + 1), *mesh);
+
+  const double hull_volume = geometry::computeConvexHull(points).volume;
+  const geometry::VolumeEstimate volume = geometry::estimateStpBvVolume(stpbv, kVolumeSubdivisions);
+  nlohmann::json result;
+  result["source"] = source;
+  result["out"] = out;
+  result["patches"] = {{"small", stpbv.smallSphereCount()},
+                       {"big", stpbv.bigSphereCount()},
+                       {"tori", stpbv.realTorusCount()}};
+  result["r"] = stpbv.smallRadius();
+  result["R"] = stpbv.bigRadius();
+  result["R_requested"] = report.R_requested;
+  result["R_enlarged"] = report.R_enlarged;
+  result["hull_vertices"] = report.hull_vertices;
+  result["dropped_vertices"] = report.dropped_vertices;
+  result["faces"] = report.faces;
+  result["merged_faces"] = report.merged_faces;
+  result["hull_volume"] = hull_volume;
+  result["volume"] = volume.volume;
+  result["volume_error"] = volume.error_estimate;
+  result["volume_increase"] = hull_volume > 0.0 ? nlohmann::json(volume.volume / hull_volume - 1.0)
+                                                : nlohmann::json(nullptr);
+  result["note"] = report.note;
+  if (args.flag("json")) {
+    std::cout << result.dump() << "\n";
+  } else {
+    std::cout << "STP-BV of " << source << " written to " << out << "\n"
+              << "  patches: " << stpbv.smallSphereCount() << " small spheres, "
+              << stpbv.bigSphereCount() << " big spheres, " << stpbv.realTorusCount() << " tori\n"
+              << "  r = " << stpbv.smallRadius() << " m, R = " << stpbv.bigRadius() << " m"
+              << (report.R_enlarged ? " (enlarged)" : "") << "\n"
+              << "  volume " << volume.volume << " m^3 (+-" << volume.error_estimate << "), hull "
+              << hull_volume << " m^3\n";
+    if (!report.note.empty()) std::cout << "  note: " << report.note << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+CLEARANCE_CLI_VERB("stpbv", "build a body's STP-BV and write it (sch text layout)", runStpBv);
+
+}  // namespace clearance::cli
