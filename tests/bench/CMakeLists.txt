@@ -1,0 +1,25 @@
+find_package(benchmark REQUIRED)
+
+# --- clearance_kinematics_bench: forward kinematics and Jacobians, ours vs Orocos KDL, on JVRC-1
+# (the default humanoid when ../shared is absent). Not a ctest test: run it by hand (Release).
+find_library(CLEARANCE_KDL_LIBRARY orocos-kdl REQUIRED)
+find_library(CLEARANCE_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+add_executable(clearance_kinematics_bench kinematics_bench.cpp)
+target_link_libraries(clearance_kinematics_bench PRIVATE clearance_model clearance_test_support
+  benchmark::benchmark ${CLEARANCE_KDL_PARSER_LIBRARY} ${CLEARANCE_KDL_LIBRARY}
+  urdfdom::urdfdom_model clearance_warnings)
+clearance_system_includes(clearance_kinematics_bench urdfdom::urdfdom_model)
+target_include_directories(clearance_kinematics_bench SYSTEM PRIVATE /usr/include/eigen3)
+# kdl_oracle.hpp (the joint mapping onto KDL), shared with the kinematics tests.
+target_include_directories(clearance_kinematics_bench PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/../unit/model)
+# --- end clearance_kinematics_bench
+
+# --- clearance_proximity_bench: one JVRC-1 pair (trajectory and random poses) against FCL's
+# libccd GJK on the same hulls, and whole JVRC-1 cycles with gradients. Not a ctest test.
+find_package(fcl REQUIRED)
+add_executable(clearance_proximity_bench proximity_bench.cpp)
+target_link_libraries(clearance_proximity_bench PRIVATE clearance_proximity clearance_test_support
+  benchmark::benchmark fcl clearance_warnings)
+clearance_system_includes(clearance_proximity_bench fcl)
+# --- end clearance_proximity_bench

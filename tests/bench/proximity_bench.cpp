@@ -1,0 +1,197 @@
+// Proximity benchmarks (issue 3), side by side with FCL's GJK (libccd) on the same convex hulls:
+//  - one JVRC-1 pair along a trajectory as a 200 Hz cycle sees it (the relative pose moves up to
+//    about 5 mm and 0.015 rad per query), warm-started;
+//  - the same pair at random poses (no coherence);
+//  - a whole JVRC-1 cycle with gradients along a joint path within the limits (up to 1 rad/s at
+//    200 Hz), for the paper-like pair set and for all candidate pairs, with the counts of exact
+//    and culled pairs.
+// Prints figures; never pass/fail.
+
+#include <benchmark/benchmark.h>
+
+#include <fcl/fcl.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include "clearance/geometry/convex_hull.hpp"
+#include "clearance/geometry/distance.hpp"
+#include "clearance/geometry/sch_io.hpp"
+#include "clearance/geometry/stpbv_builder.hpp"
+#include "clearance/model/kinematics.hpp"
+#include "clearance/proximity/proximity_setup.hpp"
+#include "shared_data.hpp"
+
+namespace {
+
+using namespace clearance;
+
+struct PairFixture {
+  std::shared_ptr<geometry::StpBv> stp_a, stp_b;
+  std::shared_ptr<fcl::CollisionGeometryd> fcl_a, fcl_b;
+  bool ok = false;
+};
+
+std::shared_ptr<fcl::CollisionGeometryd> fclConvex(const geometry::ConvexHull& hull) {
+  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
+  auto faces = std::make_shared<std::vector<int>>();
+  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
+}
+
+/// Two JVRC-1 bodies (the right wrist and the chest link), STP-BVs with r = 5 mm, R = 1 m and
+/// FCL convexes of the same hulls.
+const PairFixture& pairFixture() {
+  static PairFixture f = [] {
+    PairFixture p;
+    const auto a = testing::sharedFile("models/jvrc1/convex/jvrc1/R_WRIST_Y_S-ch.txt");
+    const auto b = testing::sharedFile("models/jvrc1/convex/jvrc1/WAIST_R_S-ch.txt");
+    if (!a || !b) return p;
+    geometry::StpBvOptions options;
+    options.r = 0.005;
+    options.R = 1.0;
+    const auto pa = geometry::readPolyhedronPoints(*a);
+    const auto pb = geometry::readPolyhedronPoints(*b);
+    p.stp_a = std::make_shared<geometry::StpBv>(geometry::buildStpBv(pa, options));
+    p.stp_b = std::make_shared<geometry::StpBv>(geometry::buildStpBv(pb, options));
+    p.fcl_a = fclConvex(geometry::computeConvexHull(pa));
+    p.fcl_b = fclConvex(geometry::computeConvexHull(pb));
+    p.ok = true;
+    return p;
+  }();
+  return f;
+}
+
+/// Relative poses of b in a's frame along a smooth path: per step at most ~5 mm and ~0.015 rad,
+/// always separated (the chest link is 40 cm tall: its centre stays 55-65 cm away).
+std::vector<Eigen::Isometry3d> trajectory(int n) {
+  std::vector<Eigen::Isometry3d> out;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * 0.005;  // 200 Hz
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(0.60 + 0.05 * std::sin(2.0 * t), 0.1 * std::sin(3.1 * t), 0.08 * std::cos(2.3 * t));
+    T.linear() = (Eigen::AngleAxisd(1.5 * std::sin(1.3 * t), Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(1.2 * std::cos(1.7 * t), Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    out.push_back(T);
+  }
+  return out;
+}
+
+std::vector<Eigen::Isometry3d> randomPoses(int n) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Isometry3d> out;
+  for (int k = 0; k < n; ++k) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d dir(u(rng), u(rng), u(rng));
+    T.translation() = (0.65 + 0.1 * u(rng)) * dir.normalized();
+    T.linear() = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    out.push_back(T);
+  }
+  return out;
+}
+
+void runOurs(benchmark::State& state, const std::vector<Eigen::Isometry3d>& poses, bool warm) {
+  const auto& f = pairFixture();
+  if (!f.ok) {
+    state.SkipWithError("JVRC-1 hulls not found: set CLEARANCE_SHARED");
+    return;
+  }
+  geometry::DistanceCache cache;
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  size_t k = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    if (!warm) cache.reset();
+    const auto r = geometry::computeDistance(*f.stp_a, I, *f.stp_b, poses[k], cache);
+    benchmark::DoNotOptimize(sum += r.distance);
+    k = (k + 1) % poses.size();
+  }
+}
+
+void runFcl(benchmark::State& state, const std::vector<Eigen::Isometry3d>& poses) {
+  const auto& f = pairFixture();
+  if (!f.ok) {
+    state.SkipWithError("JVRC-1 hulls not found: set CLEARANCE_SHARED");
+    return;
+  }
+  fcl::CollisionObjectd a(f.fcl_a, fcl::Transform3d::Identity());
+  fcl::CollisionObjectd b(f.fcl_b, fcl::Transform3d::Identity());
+  fcl::DistanceRequestd request(true);
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  size_t k = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    b.setTransform(poses[k]);
+    fcl::DistanceResultd result;
+    fcl::distance(&a, &b, request, result);
+    benchmark::DoNotOptimize(sum += result.min_distance);
+    k = (k + 1) % poses.size();
+  }
+}
+
+void BM_PairTrajectory_Ours(benchmark::State& s) { runOurs(s, trajectory(4000), true); }
+void BM_PairTrajectory_Fcl(benchmark::State& s) { runFcl(s, trajectory(4000)); }
+void BM_PairRandom_Ours(benchmark::State& s) { runOurs(s, randomPoses(4000), false); }
+void BM_PairRandom_Fcl(benchmark::State& s) { runFcl(s, randomPoses(4000)); }
+// Five repetitions each, so that the median is printed (the issue's figure is the median).
+BENCHMARK(BM_PairTrajectory_Ours)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_PairTrajectory_Fcl)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_PairRandom_Ours)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_PairRandom_Fcl)->Repetitions(5)->ReportAggregatesOnly(true);
+
+/// A joint path within the limits, at most 1 rad/s per joint, sampled at 200 Hz.
+std::vector<Eigen::VectorXd> jointPath(const model::Model& m, int n) {
+  std::vector<Eigen::VectorXd> out;
+  const Eigen::VectorXd q0 = m.neutralConfiguration();
+  for (int k = 0; k < n; ++k) {
+    const double t = k * 0.005;
+    Eigen::VectorXd q = q0;
+    for (const auto& j : m.joints) {
+      if (j.q_index < 0 || j.type == model::JointType::Floating) continue;
+      const double lo = std::isfinite(j.lower) ? j.lower : -M_PI, hi = std::isfinite(j.upper) ? j.upper : M_PI;
+      const double mid = 0.5 * (lo + hi), amp = 0.45 * (hi - lo);
+      const double omega = std::min(1.0 / std::max(amp, 1e-6), 2.0);  // amp * omega <= 1 rad/s
+      q[j.q_index] = mid + amp * std::sin(omega * t + j.q_index);
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
+void runCycle(benchmark::State& state, const std::string& deployment) {
+  if (!testing::sharedFile("models/jvrc1")) {
+    state.SkipWithError("JVRC-1 not found: set CLEARANCE_SHARED");
+    return;
+  }
+  const auto setup = proximity::buildProximitySetup(
+      proximity::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/" + deployment));
+  const auto& m = setup.robot.model;
+  const auto path = jointPath(m, 2000);
+  model::Data kin(m);
+  proximity::ProximityData data(*setup.proximity);
+  size_t k = 0;
+  double exact = 0, culled = 0, cycles = 0;
+  for (auto _ : state) {
+    model::forwardKinematics(m, kin, path[k]);
+    proximity::computeProximity(*setup.proximity, m, kin, *setup.obstacles, data);
+    exact += data.exact_queries;
+    culled += data.culled_pairs;
+    cycles += 1;
+    k = (k + 1) % path.size();
+  }
+  state.counters["pairs"] = static_cast<double>(data.self_pairs.size() + data.obstacle_pair_count);
+  state.counters["exact"] = exact / cycles;
+  state.counters["culled"] = culled / cycles;
+}
+
+void BM_JvrcCycle_PaperPairs(benchmark::State& s) { runCycle(s, "jvrc1.yaml"); }
+void BM_JvrcCycle_AllPairs(benchmark::State& s) { runCycle(s, "jvrc1-all.yaml"); }
+BENCHMARK(BM_JvrcCycle_PaperPairs)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_JvrcCycle_AllPairs)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
