@@ -37,15 +37,25 @@ inline double jointValue(const Model& model, const Joint& j,
   return q[j.q_index];
 }
 
-/// Column of v that moves joint j, and the factor on it (mimic joints fold into their leader).
-inline void velocityColumn(const Model& model, const Joint& j, int& column, double& factor) {
-  if (j.mimic) {
-    column = model.joints[j.mimic->leader].v_index;
-    factor = j.mimic->multiplier;
-  } else {
-    column = j.v_index;
-    factor = 1.0;
-  }
+/// Zeroes a Jacobian: as one contiguous block when it is (a Ref's run-time stride otherwise
+/// makes Eigen zero it column by column, which dominated the Jacobian time).
+inline void setZeroFast(Eigen::Ref<Eigen::MatrixXd> J) {
+  if (J.outerStride() == J.rows())
+    Eigen::Map<Eigen::VectorXd>(J.data(), J.size()).setZero();
+  else
+    J.setZero();
+}
+
+/// The link's supporting joints (Model::support_table).
+struct SupportRange {
+  const Model::SupportEntry* first;
+  const Model::SupportEntry* last;
+  const Model::SupportEntry* begin() const { return first; }
+  const Model::SupportEntry* end() const { return last; }
+};
+inline SupportRange supportOf(const Model& model, int link) {
+  const Model::SupportEntry* base = model.support_table.data();
+  return {base + model.support_offset[link], base + model.support_offset[link + 1]};
 }
 
 /// SO(3) exponential and the left Jacobian V of SE(3)'s exponential, for a rotation vector w.
@@ -128,7 +138,10 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
     } else {
       const Eigen::Matrix3d& Rp = data.link_rotation[j.parent_link];
       p = data.link_position[j.parent_link] + Rp * j.placement.translation;
-      R = Rp * j.placement.rotation;
+      if (j.placement_without_rotation)
+        R = Rp;
+      else
+        R = Rp * j.placement.rotation;
     }
     switch (j.type) {
       case JointType::Fixed:
@@ -138,7 +151,16 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
         const double angle = jointValue(model, j, q);
         data.joint_position[i] = angle;
         data.joint_axis_world[i] = R * j.axis;  // the rotation leaves its own axis unchanged
-        R = R * Eigen::AngleAxisd(angle, j.axis).toRotationMatrix();
+        if (j.unit_axis >= 0) {
+          // R * Rot(axis k, ±angle) only mixes the two other columns of R.
+          const double c = std::cos(angle), s = j.unit_axis_sign * std::sin(angle);
+          const int a = (j.unit_axis + 1) % 3, b = (j.unit_axis + 2) % 3;
+          const Eigen::Vector3d ca = R.col(a), cb = R.col(b);
+          R.col(a) = c * ca + s * cb;
+          R.col(b) = c * cb - s * ca;
+        } else {
+          R = R * Eigen::AngleAxisd(angle, j.axis).toRotationMatrix();
+        }
         break;
       }
       case JointType::Prismatic: {
@@ -161,13 +183,12 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
 
 void addPointJacobian(const Model& model, const Data& data, int link, const Eigen::Vector3d& p,
                       double weight, Eigen::Ref<Eigen::MatrixXd> J) {
-  for (const int ji : model.supports[link]) {
-    const Joint& j = model.joints[ji];
-    int col;
-    double factor;
-    velocityColumn(model, j, col, factor);
+  for (const Model::SupportEntry& e : supportOf(model, link)) {
+    const int ji = e.joint;
+    const int col = e.column;
+    double factor = e.factor;
     factor *= weight;
-    switch (j.type) {
+    switch (e.type) {
       case JointType::Revolute:
       case JointType::Continuous: {
         const Eigen::Vector3d& a = data.joint_axis_world[ji];
@@ -191,19 +212,18 @@ void addPointJacobian(const Model& model, const Data& data, int link, const Eige
 
 void pointJacobian(const Model& model, const Data& data, int link, const Eigen::Vector3d& p,
                    Eigen::Ref<Eigen::MatrixXd> J) {
-  J.setZero();
+  setZeroFast(J);
   addPointJacobian(model, data, link, p, 1.0, J);
 }
 
 void linkJacobian(const Model& model, const Data& data, int link, Eigen::Ref<Eigen::MatrixXd> J) {
-  J.setZero();
+  setZeroFast(J);
   const Eigen::Vector3d& p = data.link_position[link];
-  for (const int ji : model.supports[link]) {
-    const Joint& j = model.joints[ji];
-    int col;
-    double factor;
-    velocityColumn(model, j, col, factor);
-    switch (j.type) {
+  for (const Model::SupportEntry& e : supportOf(model, link)) {
+    const int ji = e.joint;
+    const int col = e.column;
+    double factor = e.factor;
+    switch (e.type) {
       case JointType::Revolute:
       case JointType::Continuous: {
         const Eigen::Vector3d& a = data.joint_axis_world[ji];
@@ -230,13 +250,12 @@ void linkJacobian(const Model& model, const Data& data, int link, Eigen::Ref<Eig
 void addProjectedPointJacobian(const Model& model, const Data& data, int link,
                                const Eigen::Vector3d& p, const Eigen::Vector3d& n, double weight,
                                Eigen::Ref<Eigen::VectorXd> g) {
-  for (const int ji : model.supports[link]) {
-    const Joint& j = model.joints[ji];
-    int col;
-    double factor;
-    velocityColumn(model, j, col, factor);
+  for (const Model::SupportEntry& e : supportOf(model, link)) {
+    const int ji = e.joint;
+    const int col = e.column;
+    double factor = e.factor;
     factor *= weight;
-    switch (j.type) {
+    switch (e.type) {
       case JointType::Revolute:
       case JointType::Continuous:
         // n · (a × r) = a · (r × n)
@@ -269,7 +288,7 @@ Eigen::Vector3d centerOfMass(const Model& model, const Data& data) {
 }
 
 void centerOfMassJacobian(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> J) {
-  J.setZero();
+  setZeroFast(J);
   if (model.total_mass <= 0.0) return;
   for (int i = 0; i < model.nlinks(); ++i) {
     const Link& l = model.links[i];

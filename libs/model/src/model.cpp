@@ -95,6 +95,14 @@ void Model::finalize() {
         throw ModelError("model '" + name + "': mimic joint '" + j.name +
                          "' must follow a revolute, continuous or prismatic joint");
     }
+    j.unit_axis = -1;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(j.axis[k]) - 1.0) < 1e-15 && j.axis.norm() < 1.0 + 1e-15) {
+        j.unit_axis = k;
+        j.unit_axis_sign = j.axis[k] > 0 ? 1.0 : -1.0;
+      }
+    }
+    j.placement_without_rotation = j.placement.rotation.isIdentity(0.0);
     j.q_index = j.nq() > 0 ? nq : -1;
     j.v_index = j.nv() > 0 ? nv : -1;
     nq += j.nq();
@@ -108,6 +116,21 @@ void Model::finalize() {
     if (i > 0) supports[i] = supports[joints[i].parent_link];
     if (joints[i].isMoving()) supports[i].push_back(i);
   }
+  support_table.clear();
+  support_offset.assign(links.size() + 1, 0);
+  for (int i = 0; i < nlinks(); ++i) {
+    support_offset[i] = static_cast<int>(support_table.size());
+    for (const int ji : supports[i]) {
+      const Joint& j = joints[ji];
+      SupportEntry e;
+      e.joint = ji;
+      e.type = j.type;
+      e.column = j.mimic ? joints[j.mimic->leader].v_index : j.v_index;
+      e.factor = j.mimic ? j.mimic->multiplier : 1.0;
+      support_table.push_back(e);
+    }
+  }
+  support_offset[links.size()] = static_cast<int>(support_table.size());
 }
 
 Data::Data(const Model& model)

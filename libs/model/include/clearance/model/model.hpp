@@ -54,6 +54,12 @@ struct Joint {
   double velocity_limit = std::numeric_limits<double>::infinity();  ///< rad/s or m/s
   double effort_limit = std::numeric_limits<double>::infinity();    ///< N·m or N
 
+  // Derived by Model::finalize, for a faster forward pass: the axis when it is ±x, ±y or ±z
+  // (index 0-2, else -1) and its sign, and whether the placement has no rotation.
+  int unit_axis = -1;
+  double unit_axis_sign = 1.0;
+  bool placement_without_rotation = false;
+
   /// Number of configuration / velocity slots of its own (0 for fixed and mimic joints).
   int nq() const;
   int nv() const;
@@ -84,6 +90,18 @@ class Model {
   /// For each link, the moving joints from the root down to it (the link's own joint included),
   /// root first: the columns its Jacobian can have. Precomputed so that Jacobians walk no tree.
   std::vector<std::vector<int>> supports;
+
+  /// The same as a flat table the Jacobians read without touching Joint: for link l, entries
+  /// support_table[support_offset[l] .. support_offset[l + 1]), each the joint, its type, the v
+  /// column that moves it (a mimic joint's leader's) and the factor on it (the multiplier).
+  struct SupportEntry {
+    int joint = -1;
+    JointType type = JointType::Fixed;
+    int column = -1;
+    double factor = 1.0;
+  };
+  std::vector<SupportEntry> support_table;
+  std::vector<int> support_offset;
 
   int nlinks() const { return static_cast<int>(links.size()); }
   int njoints() const { return static_cast<int>(joints.size()); }
