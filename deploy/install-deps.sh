@@ -5,7 +5,7 @@ set -euo pipefail
 
 # Build and run time.
 runtime=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config python3
   libeigen3-dev liburdfdom-dev libtinyxml2-dev libassimp-dev libyaml-cpp-dev libqhull-dev
   nlohmann-json3-dev
 )

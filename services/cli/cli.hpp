@@ -60,6 +60,6 @@ struct VerbRegistration {
 #define CLEARANCE_CLI_CONCAT2(a, b) a##b
 #define CLEARANCE_CLI_CONCAT(a, b) CLEARANCE_CLI_CONCAT2(a, b)
 /// Registers `function` (int(const std::vector<std::string>&)) as `clearance NAME`.
-#define CLEARANCE_CLI_VERB(name, summary, function)                                  \
-  static const ::clearance::cli::VerbRegistration CLEARANCE_CLI_CONCAT(             \
-      clearance_verb_, __LINE__)(name, summary, function)
+#define CLEARANCE_CLI_VERB(name, summary, function)                                                \
+  static const ::clearance::cli::VerbRegistration CLEARANCE_CLI_CONCAT(clearance_verb_, __LINE__)( \
+      name, summary, function)

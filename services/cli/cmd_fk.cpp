@@ -23,7 +23,8 @@ int runFk(const std::vector<std::string>& argv) {
   const model::Model& m = robot.model;
 
   const std::vector<double> values = parseNumberList(args.require("q"), "--q");
-  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  const Eigen::VectorXd q =
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
   model::checkConfiguration(m, q, "--q");
 
   std::vector<int> jacobian_links;
@@ -51,7 +52,8 @@ int runFk(const std::vector<std::string>& argv) {
       nlohmann::json rows = nlohmann::json::array();
       for (int r = 0; r < 6; ++r) {
         nlohmann::json row = nlohmann::json::array();
-        for (int c = 0; c < m.nv; ++c) row.push_back(J(r, c));
+        for (int c = 0; c < m.nv; ++c)
+          row.push_back(J(r, c));
         rows.push_back(row);
       }
       jacobians[m.links[link].name] = rows;

@@ -43,7 +43,8 @@ int runModel(const std::vector<std::string>& argv) {
   }
   out["joints"] = joints;
   nlohmann::json links = nlohmann::json::array();
-  for (const auto& l : m.links) links.push_back(l.name);
+  for (const auto& l : m.links)
+    links.push_back(l.name);
   out["links"] = links;
   nlohmann::json bodies = nlohmann::json::array();
   for (const auto& b : robot.bodies) {

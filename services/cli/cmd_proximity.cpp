@@ -16,7 +16,8 @@ namespace {
 
 nlohmann::json vectorJson(const Eigen::VectorXd& v) {
   nlohmann::json out = nlohmann::json::array();
-  for (int i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  for (int i = 0; i < v.size(); ++i)
+    out.push_back(v[i]);
   return out;
 }
 
@@ -27,7 +28,8 @@ struct Cycle {
 };
 
 Cycle runCycle(const std::string& config_path, const std::optional<std::string>& q_text) {
-  Cycle c{proximity::buildProximitySetup(proximity::loadDeploymentConfig(config_path)), nullptr, nullptr};
+  Cycle c{proximity::buildProximitySetup(proximity::loadDeploymentConfig(config_path)), nullptr,
+          nullptr};
   const model::Model& m = c.setup.robot.model;
   Eigen::VectorXd q = c.setup.referenceConfiguration();
   if (q_text) {
@@ -42,8 +44,8 @@ Cycle runCycle(const std::string& config_path, const std::optional<std::string>&
   return c;
 }
 
-nlohmann::json resultJson(const proximity::ProximityModel& pm, const proximity::ObstacleSet& obstacles,
-                          const proximity::PairResult& r) {
+nlohmann::json resultJson(const proximity::ProximityModel& pm,
+                          const proximity::ObstacleSet& obstacles, const proximity::PairResult& r) {
   nlohmann::json e;
   e["a"] = pm.bodies()[r.body_a].link;
   e["b"] = r.obstacle >= 0 ? obstacles.slot(r.obstacle)->name : pm.bodies()[r.body_b].link;
@@ -67,16 +69,23 @@ int runPairs(const std::vector<std::string>& argv) {
   nlohmann::json out;
   nlohmann::json jb = nlohmann::json::array();
   for (const auto& b : bodies)
-    jb.push_back({{"link", b.link}, {"r", b.radii.r}, {"R", b.radii.R}, {"from_cache", b.from_cache}, {"note", b.note}});
+    jb.push_back({{"link", b.link},
+                  {"r", b.radii.r},
+                  {"R", b.radii.R},
+                  {"from_cache", b.from_cache},
+                  {"note", b.note}});
   out["bodies"] = jb;
   nlohmann::json pairs = nlohmann::json::array();
   nlohmann::json contact = nlohmann::json::array();
   for (size_t k = 0; k < pm.pairs().pairs.size(); ++k) {
     const auto& p = pm.pairs().pairs[k];
-    pairs.push_back({{"a", bodies[p.a].link}, {"b", bodies[p.b].link}, {"activation_distance", p.activation_distance}});
+    pairs.push_back({{"a", bodies[p.a].link},
+                     {"b", bodies[p.b].link},
+                     {"activation_distance", p.activation_distance}});
     const auto& r = c.data->self_pairs[k];
     if (r.exact && r.distance <= 0.0)
-      contact.push_back({{"a", bodies[p.a].link}, {"b", bodies[p.b].link}, {"distance", r.distance}});
+      contact.push_back(
+          {{"a", bodies[p.a].link}, {"b", bodies[p.b].link}, {"distance", r.distance}});
   }
   nlohmann::json excluded = nlohmann::json::array();
   for (const auto& e : pm.pairs().excluded)
@@ -99,7 +108,8 @@ int runProximity(const std::vector<std::string>& argv) {
   const auto& pm = *c.setup.proximity;
   nlohmann::json out;
   nlohmann::json pairs = nlohmann::json::array();
-  for (const auto& r : c.data->self_pairs) pairs.push_back(resultJson(pm, *c.setup.obstacles, r));
+  for (const auto& r : c.data->self_pairs)
+    pairs.push_back(resultJson(pm, *c.setup.obstacles, r));
   for (int k = 0; k < c.data->obstacle_pair_count; ++k)
     pairs.push_back(resultJson(pm, *c.setup.obstacles, c.data->obstacle_pairs[k]));
   out["pairs"] = pairs;
@@ -113,7 +123,10 @@ int runProximity(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-CLEARANCE_CLI_VERB("pairs", "the pair set of a deployment, with the reason for every excluded pair", runPairs);
-CLEARANCE_CLI_VERB("proximity", "one proximity cycle: distances, witness points, normals, gradients", runProximity);
+CLEARANCE_CLI_VERB("pairs", "the pair set of a deployment, with the reason for every excluded pair",
+                   runPairs);
+CLEARANCE_CLI_VERB("proximity",
+                   "one proximity cycle: distances, witness points, normals, gradients",
+                   runProximity);
 
 }  // namespace clearance::cli

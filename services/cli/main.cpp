@@ -24,7 +24,8 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>&
   };
   for (size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
-    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "' (options start with --)");
+    if (a.rfind("--", 0) != 0)
+      throw UsageError("unexpected argument '" + a + "' (options start with --)");
     std::string name = a.substr(2);
     std::optional<std::string> inline_value;
     if (auto eq = name.find('='); eq != std::string::npos) {
@@ -38,7 +39,9 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>&
       if (inline_value) {
         values_[name].push_back(*inline_value);
       } else {
-        if (i + 1 >= argv.size()) throw UsageError("option --" + name + " expects a value");
+        // A value never starts with "--": `--urdf --json` is a missing value, not a file "--json".
+        if (i + 1 >= argv.size() || argv[i + 1].rfind("--", 0) == 0)
+          throw UsageError("option --" + name + " expects a value");
         values_[name].push_back(argv[++i]);
       }
     } else {
@@ -74,7 +77,8 @@ std::vector<std::string> Args::all(const std::string& name) const {
 double Args::number(const std::string& name) const {
   const std::string text = require(name);
   auto values = parseNumberList(text, "--" + name);
-  if (values.size() != 1) throw UsageError("option --" + name + " expects one number, got '" + text + "'");
+  if (values.size() != 1)
+    throw UsageError("option --" + name + " expects one number, got '" + text + "'");
   return values.front();
 }
 
@@ -88,9 +92,9 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
   while (in >> token) {
     char* end = nullptr;
     const double v = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0')
-      throw UsageError(what + ": '" + token + "' is not a number");
-    if (!std::isfinite(v)) throw UsageError(what + ": '" + token + "' is not a finite number");
+    const std::string where = what + " value #" + std::to_string(out.size()) + " '" + token + "'";
+    if (end == token.c_str() || *end != '\0') throw UsageError(where + " is not a number");
+    if (!std::isfinite(v)) throw UsageError(where + " is not a finite number");
     out.push_back(v);
   }
   return out;
@@ -102,7 +106,8 @@ namespace {
 void printUsage(std::ostream& out) {
   out << "usage: clearance <verb> [options]\n\nverbs:\n";
   for (const auto& [name, verb] : clearance::cli::verbRegistry())
-    out << "  " << name << std::string(name.size() < 12 ? 12 - name.size() : 1, ' ') << verb.summary << "\n";
+    out << "  " << name << std::string(name.size() < 12 ? 12 - name.size() : 1, ' ') << verb.summary
+        << "\n";
 }
 }  // namespace
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
 #include "clearance/model/urdf_loader.hpp"
+#include "cli.hpp"
 
 namespace clearance::cli {
 

@@ -11,6 +11,8 @@
 
 #include <fcl/fcl.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -36,7 +38,8 @@ struct PairFixture {
 std::shared_ptr<fcl::CollisionGeometryd> fclConvex(const geometry::ConvexHull& hull) {
   auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
   auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  for (const auto& t : hull.triangles)
+    faces->insert(faces->end(), {3, t[0], t[1], t[2]});
   return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
 }
 
@@ -70,7 +73,8 @@ std::vector<Eigen::Isometry3d> trajectory(int n) {
   for (int k = 0; k < n; ++k) {
     const double t = k * 0.005;  // 200 Hz
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translation() = Eigen::Vector3d(0.60 + 0.05 * std::sin(2.0 * t), 0.1 * std::sin(3.1 * t), 0.08 * std::cos(2.3 * t));
+    T.translation() = Eigen::Vector3d(0.60 + 0.05 * std::sin(2.0 * t), 0.1 * std::sin(3.1 * t),
+                                      0.08 * std::cos(2.3 * t));
     T.linear() = (Eigen::AngleAxisd(1.5 * std::sin(1.3 * t), Eigen::Vector3d::UnitZ()) *
                   Eigen::AngleAxisd(1.2 * std::cos(1.7 * t), Eigen::Vector3d::UnitX()))
                      .toRotationMatrix();
@@ -87,13 +91,40 @@ std::vector<Eigen::Isometry3d> randomPoses(int n) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     Eigen::Vector3d dir(u(rng), u(rng), u(rng));
     T.translation() = (0.65 + 0.1 * u(rng)) * dir.normalized();
-    T.linear() = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    T.linear() = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())
+                     .toRotationMatrix();
     out.push_back(T);
   }
   return out;
 }
 
-void runOurs(benchmark::State& state, const std::vector<Eigen::Isometry3d>& poses, bool warm) {
+/// Per-query timing: the median and 99th percentile of the single-query times (steady_clock
+/// around each query; its ~20 ns cost is in both columns) go into the counters, next to the
+/// benchmark's own mean.
+class QueryTimes {
+ public:
+  explicit QueryTimes(size_t capacity) { times_.reserve(capacity); }
+  template <class F>
+  void time(F&& query) {
+    const auto t0 = std::chrono::steady_clock::now();
+    query();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (times_.size() < times_.capacity())
+      times_.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  void report(benchmark::State& state) {
+    if (times_.empty()) return;
+    std::sort(times_.begin(), times_.end());
+    state.counters["median_us"] = times_[times_.size() / 2];
+    state.counters["p99_us"] = times_[times_.size() * 99 / 100];
+  }
+
+ private:
+  std::vector<double> times_;
+};
+
+void runOurs(benchmark::State& state, const std::vector<Eigen::Isometry3d>& poses, bool warm,
+             const geometry::DistanceSettings& settings = {}) {
   const auto& f = pairFixture();
   if (!f.ok) {
     state.SkipWithError("JVRC-1 hulls not found: set CLEARANCE_SHARED");
@@ -103,12 +134,16 @@ void runOurs(benchmark::State& state, const std::vector<Eigen::Isometry3d>& pose
   const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
   size_t k = 0;
   double sum = 0;
+  QueryTimes times(1 << 20);
   for (auto _ : state) {
     if (!warm) cache.reset();
-    const auto r = geometry::computeDistance(*f.stp_a, I, *f.stp_b, poses[k], cache);
-    benchmark::DoNotOptimize(sum += r.distance);
+    times.time([&] {
+      const auto r = geometry::computeDistance(*f.stp_a, I, *f.stp_b, poses[k], cache, settings);
+      benchmark::DoNotOptimize(sum += r.distance);
+    });
     k = (k + 1) % poses.size();
   }
+  times.report(state);
 }
 
 void runFcl(benchmark::State& state, const std::vector<Eigen::Isometry3d>& poses) {
@@ -123,24 +158,48 @@ void runFcl(benchmark::State& state, const std::vector<Eigen::Isometry3d>& poses
   request.gjk_solver_type = fcl::GST_LIBCCD;
   size_t k = 0;
   double sum = 0;
+  QueryTimes times(1 << 20);
   for (auto _ : state) {
     b.setTransform(poses[k]);
-    fcl::DistanceResultd result;
-    fcl::distance(&a, &b, request, result);
-    benchmark::DoNotOptimize(sum += result.min_distance);
+    times.time([&] {
+      fcl::DistanceResultd result;
+      fcl::distance(&a, &b, request, result);
+      benchmark::DoNotOptimize(sum += result.min_distance);
+    });
     k = (k + 1) % poses.size();
   }
+  times.report(state);
 }
 
-void BM_PairTrajectory_Ours(benchmark::State& s) { runOurs(s, trajectory(4000), true); }
-void BM_PairTrajectory_Fcl(benchmark::State& s) { runFcl(s, trajectory(4000)); }
-void BM_PairRandom_Ours(benchmark::State& s) { runOurs(s, randomPoses(4000), false); }
-void BM_PairRandom_Fcl(benchmark::State& s) { runFcl(s, randomPoses(4000)); }
-// Five repetitions each, so that the median is printed (the figure is the median).
-BENCHMARK(BM_PairTrajectory_Ours)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_PairTrajectory_Fcl)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_PairRandom_Ours)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_PairRandom_Fcl)->Repetitions(5)->ReportAggregatesOnly(true);
+/// FCL's libccd GJK stops at an absolute 1e-6 m; ours by default at a relative 1e-6 of the
+/// distance (2e-7 m at 20 cm). This variant runs ours at FCL's tolerance.
+geometry::DistanceSettings fclLikeTolerance() {
+  geometry::DistanceSettings s;
+  s.relative_tolerance = 0.0;
+  s.absolute_tolerance = 1e-6;
+  return s;
+}
+
+void BM_PairTrajectory_Ours(benchmark::State& s) {
+  runOurs(s, trajectory(4000), true);
+}
+void BM_PairTrajectory_OursAtFclTolerance(benchmark::State& s) {
+  runOurs(s, trajectory(4000), true, fclLikeTolerance());
+}
+void BM_PairTrajectory_Fcl(benchmark::State& s) {
+  runFcl(s, trajectory(4000));
+}
+void BM_PairRandom_Ours(benchmark::State& s) {
+  runOurs(s, randomPoses(4000), false);
+}
+void BM_PairRandom_Fcl(benchmark::State& s) {
+  runFcl(s, randomPoses(4000));
+}
+BENCHMARK(BM_PairTrajectory_Ours);
+BENCHMARK(BM_PairTrajectory_OursAtFclTolerance);
+BENCHMARK(BM_PairTrajectory_Fcl);
+BENCHMARK(BM_PairRandom_Ours);
+BENCHMARK(BM_PairRandom_Fcl);
 
 /// A joint path within the limits, at most 1 rad/s per joint, sampled at 200 Hz.
 std::vector<Eigen::VectorXd> jointPath(const model::Model& m, int n) {
@@ -151,7 +210,8 @@ std::vector<Eigen::VectorXd> jointPath(const model::Model& m, int n) {
     Eigen::VectorXd q = q0;
     for (const auto& j : m.joints) {
       if (j.q_index < 0 || j.type == model::JointType::Floating) continue;
-      const double lo = std::isfinite(j.lower) ? j.lower : -M_PI, hi = std::isfinite(j.upper) ? j.upper : M_PI;
+      const double lo = std::isfinite(j.lower) ? j.lower : -M_PI,
+                   hi = std::isfinite(j.upper) ? j.upper : M_PI;
       const double mid = 0.5 * (lo + hi), amp = 0.45 * (hi - lo);
       const double omega = std::min(1.0 / std::max(amp, 1e-6), 2.0);  // amp * omega <= 1 rad/s
       q[j.q_index] = mid + amp * std::sin(omega * t + j.q_index);
@@ -187,8 +247,12 @@ void runCycle(benchmark::State& state, const std::string& deployment) {
   state.counters["culled"] = culled / cycles;
 }
 
-void BM_JvrcCycle_PaperPairs(benchmark::State& s) { runCycle(s, "jvrc1.yaml"); }
-void BM_JvrcCycle_AllPairs(benchmark::State& s) { runCycle(s, "jvrc1-all.yaml"); }
+void BM_JvrcCycle_PaperPairs(benchmark::State& s) {
+  runCycle(s, "jvrc1.yaml");
+}
+void BM_JvrcCycle_AllPairs(benchmark::State& s) {
+  runCycle(s, "jvrc1-all.yaml");
+}
 BENCHMARK(BM_JvrcCycle_PaperPairs)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_JvrcCycle_AllPairs)->Unit(benchmark::kMicrosecond);
 

@@ -17,11 +17,15 @@ void __libc_free(void* p);
 
 namespace {
 std::atomic<std::size_t> g_allocations{0};
-inline void count() { g_allocations.fetch_add(1, std::memory_order_relaxed); }
+inline void count() {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace
 
 namespace clearance::testing {
-std::size_t allocationCount() { return g_allocations.load(std::memory_order_relaxed); }
+std::size_t allocationCount() {
+  return g_allocations.load(std::memory_order_relaxed);
+}
 }  // namespace clearance::testing
 
 extern "C" {
@@ -52,5 +56,7 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
   *out = p;
   return 0;
 }
-void free(void* p) { __libc_free(p); }
+void free(void* p) {
+  __libc_free(p);
+}
 }

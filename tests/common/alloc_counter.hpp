@@ -1,6 +1,7 @@
 #pragma once
-// Counts heap allocations (malloc, hence operator new and Eigen), for the tests that check a real-time path allocates
-// nothing. Link `clearance_alloc_counter` into the test binary to activate it.
+// Counts heap allocations (malloc, hence operator new and Eigen), for the tests that check a
+// real-time path allocates nothing. Link `clearance_alloc_counter` into the test binary to activate
+// it.
 
 #include <cstddef>
 

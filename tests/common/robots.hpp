@@ -32,9 +32,12 @@ inline std::optional<TestRobot> sharedRobot(const std::string& name) {
   };
   static const Entry kEntries[] = {
       {"jvrc1", "models/jvrc1/urdf/jvrc1.urdf", "jvrc_description", "models/jvrc1"},
-      {"talos", "models/talos/robots/talos_data/robots/talos_reduced.urdf", "example-robot-data", "models/talos"},
-      {"panda", "models/panda/robots/panda_description/urdf/panda.urdf", "example-robot-data", "models/panda"},
-      {"ur5", "models/ur5/robots/ur_description/urdf/ur5_robot.urdf", "example-robot-data", "models/ur5"},
+      {"talos", "models/talos/robots/talos_data/robots/talos_reduced.urdf", "example-robot-data",
+       "models/talos"},
+      {"panda", "models/panda/robots/panda_description/urdf/panda.urdf", "example-robot-data",
+       "models/panda"},
+      {"ur5", "models/ur5/robots/ur_description/urdf/ur5_robot.urdf", "example-robot-data",
+       "models/ur5"},
   };
   for (const auto& e : kEntries) {
     if (name != e.name) continue;
@@ -46,6 +49,8 @@ inline std::optional<TestRobot> sharedRobot(const std::string& name) {
   return std::nullopt;
 }
 
-inline std::vector<std::string> sharedRobotNames() { return {"jvrc1", "talos", "panda", "ur5"}; }
+inline std::vector<std::string> sharedRobotNames() {
+  return {"jvrc1", "talos", "panda", "ur5"};
+}
 
 }  // namespace clearance::testing

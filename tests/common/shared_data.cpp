@@ -1,11 +1,11 @@
 #include "shared_data.hpp"
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
-#include <sys/wait.h>
 
 namespace clearance::testing {
 namespace fs = std::filesystem;
@@ -15,7 +15,8 @@ std::optional<std::string> sharedDir() {
     if (fs::is_directory(env)) return fs::canonical(env).string();
     return std::nullopt;
   }
-  if (fs::is_directory(CLEARANCE_DEFAULT_SHARED)) return fs::canonical(CLEARANCE_DEFAULT_SHARED).string();
+  if (fs::is_directory(CLEARANCE_DEFAULT_SHARED))
+    return fs::canonical(CLEARANCE_DEFAULT_SHARED).string();
   return std::nullopt;
 }
 
@@ -27,7 +28,9 @@ std::optional<std::string> sharedFile(const std::string& relative) {
   return p.string();
 }
 
-std::string sourceDir() { return CLEARANCE_SOURCE_DIR; }
+std::string sourceDir() {
+  return CLEARANCE_SOURCE_DIR;
+}
 
 std::string makeTempDir(const std::string& tag) {
   std::random_device rd;
@@ -43,7 +46,8 @@ CommandResult runCommand(const std::string& command, bool merge_stderr) {
   if (!pipe) return result;
   std::array<char, 4096> buffer{};
   size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;

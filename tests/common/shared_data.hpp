@@ -33,8 +33,9 @@ std::string cliPath();
 }  // namespace clearance::testing
 
 /// Skips the current test, saying why, when a shared file is absent.
-#define CLEARANCE_REQUIRE_SHARED(var, rel)                                                 \
-  const auto var##_opt = ::clearance::testing::sharedFile(rel);                            \
-  if (!var##_opt) GTEST_SKIP() << "shared data not found (" << (rel)                       \
-                               << "); set CLEARANCE_SHARED to the shared/ folder";         \
+#define CLEARANCE_REQUIRE_SHARED(var, rel)                           \
+  const auto var##_opt = ::clearance::testing::sharedFile(rel);      \
+  if (!var##_opt)                                                    \
+    GTEST_SKIP() << "shared data not found (" << (rel)               \
+                 << "); set CLEARANCE_SHARED to the shared/ folder"; \
   const std::string var = *var##_opt

@@ -33,7 +33,8 @@ std::string slotOwner(const Model& model, int index, bool velocity) {
 /// Scalar position of a 1-dof joint (mimic joints follow their leader).
 inline double jointValue(const Model& model, const Joint& j,
                          const Eigen::Ref<const Eigen::VectorXd>& q) {
-  if (j.mimic) return j.mimic->multiplier * q[model.joints[j.mimic->leader].q_index] + j.mimic->offset;
+  if (j.mimic)
+    return j.mimic->multiplier * q[model.joints[j.mimic->leader].q_index] + j.mimic->offset;
   return q[j.q_index];
 }
 
@@ -86,7 +87,8 @@ void checkConfiguration(const Model& model, const Eigen::VectorXd& q, const std:
   if (q.size() != model.nq) {
     std::ostringstream msg;
     msg << what << ": configuration has " << q.size() << " values, expected nq = " << model.nq
-        << (model.floating_base ? " (7 for the free-flyer, then one per joint)" : " (one per joint)");
+        << (model.floating_base ? " (7 for the free-flyer, then one per joint)"
+                                : " (one per joint)");
     throw ModelError(msg.str());
   }
   for (int i = 0; i < q.size(); ++i) {
@@ -310,7 +312,8 @@ void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
     // Free-flyer: T_next = T * exp(dt * twist), the twist (linear, angular) in the base frame.
     const int k = j.q_index;
     const Eigen::Vector3d position = q.segment<3>(k);
-    const Eigen::Quaterniond quat = Eigen::Quaterniond(q[k + 6], q[k + 3], q[k + 4], q[k + 5]).normalized();
+    const Eigen::Quaterniond quat =
+        Eigen::Quaterniond(q[k + 6], q[k + 3], q[k + 4], q[k + 5]).normalized();
     Eigen::Matrix3d dR, V;
     so3ExpAndV(dt * v.segment<3>(j.v_index + 3), dR, V);
     const Eigen::Matrix3d R = quat.toRotationMatrix();
@@ -333,12 +336,14 @@ Eigen::VectorXd randomConfiguration(const Model& model, unsigned seed) {
   for (const Joint& j : model.joints) {
     if (j.q_index < 0) continue;
     if (j.type == JointType::Floating) {
-      for (int k = 0; k < 3; ++k) q[j.q_index + k] = unit(rng) - 0.5;
+      for (int k = 0; k < 3; ++k)
+        q[j.q_index + k] = unit(rng) - 0.5;
       // A normalised 4D Gaussian is uniform on the unit quaternions (and seeded, unlike
       // Eigen's UnitRandom, which draws from std::rand).
       Eigen::Vector4d g;
       std::normal_distribution<double> normal(0.0, 1.0);
-      for (int k = 0; k < 4; ++k) g[k] = normal(rng);
+      for (int k = 0; k < 4; ++k)
+        g[k] = normal(rng);
       g.normalize();
       q.segment<4>(j.q_index + 3) = g;
       continue;

@@ -27,7 +27,8 @@ std::string packageXmlName(const fs::path& directory) {
 
 std::string joinList(const std::vector<std::string>& items) {
   std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  for (const auto& s : items)
+    out += (out.empty() ? "" : ", ") + s;
   return out.empty() ? "nowhere" : out;
 }
 
@@ -61,7 +62,8 @@ std::string PackagePaths::find(const std::string& name, std::vector<std::string>
     const fs::path d(dir);
     if (searched) searched->push_back((d / name).string());
     if (fs::is_directory(d / name)) return (d / name).string();
-    if (fs::is_directory(d) && (d.filename() == name || packageXmlName(d) == name)) return d.string();
+    if (fs::is_directory(d) && (d.filename() == name || packageXmlName(d) == name))
+      return d.string();
   }
   return {};
 }
@@ -78,8 +80,8 @@ std::string PackagePaths::resolve(const std::string& uri, const std::string& bas
     const std::string dir = find(name, &searched);
     if (dir.empty())
       throw ModelError("unknown package '" + name + "' in '" + uri + "' (searched " +
-                       joinList(searched) +
-                       "); give --package-path " + name + "=DIR or add its parent to ROS_PACKAGE_PATH");
+                       joinList(searched) + "); give --package-path " + name +
+                       "=DIR or add its parent to ROS_PACKAGE_PATH");
     return (fs::path(dir) / relative).string();
   }
   if (uri.rfind(kFile, 0) == 0) return uri.substr(kFile.size());

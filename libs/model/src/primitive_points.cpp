@@ -12,7 +12,8 @@ namespace {
 
 void requirePositive(double value, const char* field, const std::string& where) {
   if (!(value > 0.0) || !std::isfinite(value))
-    throw ModelError(where + ": " + field + " is " + std::to_string(value) + "; expected a positive size (m)");
+    throw ModelError(where + ": " + field + " is " + std::to_string(value) +
+                     "; expected a positive size (m)");
 }
 
 }  // namespace
@@ -44,17 +45,21 @@ std::vector<Eigen::Vector3d> cylinderPoints(double radius, double length, int se
   return out;
 }
 
-std::vector<Eigen::Vector3d> spherePoints(double radius, int subdivisions, const std::string& where) {
+std::vector<Eigen::Vector3d> spherePoints(double radius, int subdivisions,
+                                          const std::string& where) {
   requirePositive(radius, "sphere radius", where);
-  if (subdivisions < 0 || subdivisions > 4) throw ModelError(where + ": sphere subdivisions must be in [0, 4]");
+  if (subdivisions < 0 || subdivisions > 4)
+    throw ModelError(where + ": sphere subdivisions must be in [0, 4]");
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : v) p.normalize();
-  std::vector<std::array<int, 3>> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                           {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                           {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                           {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : v)
+    p.normalize();
+  std::vector<std::array<int, 3>> faces = {
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<int, int>, int> midpoint;
     auto mid = [&](int a, int b) {
@@ -81,7 +86,8 @@ std::vector<Eigen::Vector3d> spherePoints(double radius, int subdivisions, const
     const Eigen::Vector3d n = (v[f[1]] - v[f[0]]).cross(v[f[2]] - v[f[0]]).normalized();
     min_face_distance = std::min(min_face_distance, std::abs(n.dot(v[f[0]])));
   }
-  for (auto& p : v) p *= radius / min_face_distance;
+  for (auto& p : v)
+    p *= radius / min_face_distance;
   return v;
 }
 

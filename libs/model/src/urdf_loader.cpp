@@ -63,15 +63,16 @@ std::vector<XmlJoint> readXmlJoints(const std::string& xml, const std::string& s
   // (Debian's urdfdom has no capsule): refuse them here, by name.
   for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     int index = 0;
-    for (auto* c = l->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision"), ++index) {
+    for (auto* c = l->FirstChildElement("collision"); c;
+         c = c->NextSiblingElement("collision"), ++index) {
       const tinyxml2::XMLElement* g = c->FirstChildElement("geometry");
       const tinyxml2::XMLElement* shape = g ? g->FirstChildElement() : nullptr;
       const std::string kind = shape ? shape->Name() : "";
       if (kind != "box" && kind != "cylinder" && kind != "sphere" && kind != "mesh") {
         std::ostringstream msg;
-        msg << source << ": link '" << (l->Attribute("name") ? l->Attribute("name") : "?") << "' collision #"
-            << index << " (line " << c->GetLineNum() << ") has geometry '" << (kind.empty() ? "(none)" : kind)
-            << "'; expected box, cylinder, sphere or mesh";
+        msg << source << ": link '" << (l->Attribute("name") ? l->Attribute("name") : "?")
+            << "' collision #" << index << " (line " << c->GetLineNum() << ") has geometry '"
+            << (kind.empty() ? "(none)" : kind) << "'; expected box, cylinder, sphere or mesh";
         throw ModelError(msg.str());
       }
     }
@@ -82,8 +83,10 @@ std::vector<XmlJoint> readXmlJoints(const std::string& xml, const std::string& s
     j.line = e->GetLineNum();
     if (const char* s = e->Attribute("name")) j.name = s;
     if (const char* s = e->Attribute("type")) j.type = s;
-    if (auto* p = e->FirstChildElement("parent"); p && p->Attribute("link")) j.parent = p->Attribute("link");
-    if (auto* c = e->FirstChildElement("child"); c && c->Attribute("link")) j.child = c->Attribute("link");
+    if (auto* p = e->FirstChildElement("parent"); p && p->Attribute("link"))
+      j.parent = p->Attribute("link");
+    if (auto* c = e->FirstChildElement("child"); c && c->Attribute("link"))
+      j.child = c->Attribute("link");
     j.has_mimic = e->FirstChildElement("mimic") != nullptr;
     if (auto* a = e->FirstChildElement("axis"); a && a->Attribute("xyz")) {
       std::istringstream in(a->Attribute("xyz"));
@@ -130,7 +133,8 @@ std::vector<Eigen::Vector3d> mergeDuplicates(const std::vector<Eigen::Vector3d>&
   std::vector<Eigen::Vector3d> out;
   out.reserve(points.size());
   for (const auto& p : points) {
-    const std::array<long long, 3> key{std::llround(p.x() / kQuantum), std::llround(p.y() / kQuantum),
+    const std::array<long long, 3> key{std::llround(p.x() / kQuantum),
+                                       std::llround(p.y() / kQuantum),
                                        std::llround(p.z() / kQuantum)};
     if (seen.emplace(key, static_cast<int>(out.size())).second) out.push_back(p);
   }
@@ -168,7 +172,8 @@ BodyGeometry collisionPoints(const urdf::Link& link, int link_index, const std::
         const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
         if (!scale.allFinite() || scale.cwiseAbs().minCoeff() == 0.0)
           throw ModelError(where + ": mesh scale has a zero or non-finite component");
-        for (auto& p : local) p = p.cwiseProduct(scale);
+        for (auto& p : local)
+          p = p.cwiseProduct(scale);
         break;
       }
       case urdf::Geometry::BOX: {
@@ -187,9 +192,11 @@ BodyGeometry collisionPoints(const urdf::Link& link, int link_index, const std::
         break;
       }
       default:
-        throw ModelError(where + ": unsupported geometry type; expected mesh, box, cylinder or sphere");
+        throw ModelError(where +
+                         ": unsupported geometry type; expected mesh, box, cylinder or sphere");
     }
-    for (const auto& p : local) points.push_back(origin.rotation * p + origin.translation);
+    for (const auto& p : local)
+      points.push_back(origin.rotation * p + origin.translation);
   }
   body.points = mergeDuplicates(points);
   if (!body.points.empty()) {
@@ -217,7 +224,8 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
     console_bridge::restorePreviousOutputHandler();
     if (!urdf_model) {
       std::string detail;
-      for (const auto& m : captured.messages) detail += (detail.empty() ? "" : "; ") + m;
+      for (const auto& m : captured.messages)
+        detail += (detail.empty() ? "" : "; ") + m;
       throw ModelError(source + ": not a valid URDF" + (detail.empty() ? "" : ": " + detail));
     }
   }
@@ -229,7 +237,8 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
 
   // Joints by parent link, in document order.
   std::map<std::string, std::vector<const XmlJoint*>> children;
-  for (const auto& j : xml_joints) children[j.parent].push_back(&j);
+  for (const auto& j : xml_joints)
+    children[j.parent].push_back(&j);
 
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
   if (!root) throw ModelError(source + ": no root link");
@@ -252,7 +261,8 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
   auto pushChildren = [&](const std::string& link_name, int link_index) {
     auto it = children.find(link_name);
     if (it == children.end()) return;
-    for (auto r = it->second.rbegin(); r != it->second.rend(); ++r) stack.emplace_back(*r, link_index);
+    for (auto r = it->second.rbegin(); r != it->second.rend(); ++r)
+      stack.emplace_back(*r, link_index);
   };
   pushChildren(root->name, 0);
   std::map<std::string, std::string> mimic_leader_name;  // mimic joint -> leader joint name
@@ -260,7 +270,9 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
     const auto [xj, parent_index] = stack.back();
     stack.pop_back();
     const urdf::JointConstSharedPtr uj = urdf_model->getJoint(xj->name);
-    if (!uj) throw ModelError(source + ": joint '" + xj->name + "' (line " + std::to_string(xj->line) + ") was not parsed");
+    if (!uj)
+      throw ModelError(source + ": joint '" + xj->name + "' (line " + std::to_string(xj->line) +
+                       ") was not parsed");
     const std::string where = source + ": joint '" + uj->name + "'";
 
     Joint j;
@@ -292,8 +304,9 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
         j.type == JointType::Prismatic) {
       const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
       if (!axis.allFinite() || axis.norm() < 1e-12)
-        throw ModelError(where + " has axis (" + std::to_string(axis.x()) + " " + std::to_string(axis.y()) +
-                         " " + std::to_string(axis.z()) + "); expected a non-zero axis");
+        throw ModelError(where + " has axis (" + std::to_string(axis.x()) + " " +
+                         std::to_string(axis.y()) + " " + std::to_string(axis.z()) +
+                         "); expected a non-zero axis");
       j.axis = axis.normalized();
       if (uj->limits) {
         j.velocity_limit = uj->limits->velocity > 0 ? uj->limits->velocity : j.velocity_limit;
@@ -302,11 +315,12 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
           j.lower = uj->limits->lower;
           j.upper = uj->limits->upper;
           if (!(j.lower <= j.upper))
-            throw ModelError(where + " has limits lower=" + std::to_string(j.lower) + " > upper=" +
-                             std::to_string(j.upper) + "; expected lower <= upper");
+            throw ModelError(where + " has limits lower=" + std::to_string(j.lower) +
+                             " > upper=" + std::to_string(j.upper) + "; expected lower <= upper");
         }
       } else if (j.type != JointType::Continuous) {
-        throw ModelError(where + " (" + xj->type + ") has no <limit>; expected lower and upper limits");
+        throw ModelError(where + " (" + xj->type +
+                         ") has no <limit>; expected lower and upper limits");
       }
       if (uj->mimic) mimic_leader_name[j.name] = uj->mimic->joint_name;
       if (uj->mimic) j.mimic = Mimic{-1, uj->mimic->multiplier, uj->mimic->offset};
@@ -319,7 +333,8 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
     model.joints.push_back(j);
 
     const urdf::LinkConstSharedPtr child = urdf_model->getLink(xj->child);
-    if (!child) throw ModelError(where + " names child link '" + xj->child + "', which does not exist");
+    if (!child)
+      throw ModelError(where + " names child link '" + xj->child + "', which does not exist");
     Link link;
     link.name = child->name;
     link.parent_joint = model.nlinks();
@@ -332,10 +347,12 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
   urdf_model->getLinks(all_links);
   if (all_links.size() != model.links.size()) {
     std::set<std::string> reached;
-    for (const auto& l : model.links) reached.insert(l.name);
+    for (const auto& l : model.links)
+      reached.insert(l.name);
     for (const auto& l : all_links)
       if (!reached.count(l->name))
-        throw ModelError(source + ": link '" + l->name + "' is not connected to the root '" + root->name + "'");
+        throw ModelError(source + ": link '" + l->name + "' is not connected to the root '" +
+                         root->name + "'");
   }
 
   // Mimic leaders, resolved through chains of mimics (a mimic of a mimic composes).
@@ -346,7 +363,8 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
     for (int hops = 0;; ++hops) {
       const int leader = model.jointIndex(leader_name);
       if (leader < 0)
-        throw ModelError(source + ": mimic joint '" + j.name + "' follows '" + leader_name + "', which does not exist");
+        throw ModelError(source + ": mimic joint '" + j.name + "' follows '" + leader_name +
+                         "', which does not exist");
       if (hops > model.njoints())
         throw ModelError(source + ": mimic joint '" + j.name + "' is part of a mimic cycle");
       const Joint& l = model.joints[leader];
@@ -357,9 +375,11 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
         leader_name = mimic_leader_name.at(l.name);
         continue;
       }
-      if (l.type != JointType::Revolute && l.type != JointType::Continuous && l.type != JointType::Prismatic)
+      if (l.type != JointType::Revolute && l.type != JointType::Continuous &&
+          l.type != JointType::Prismatic)
         throw ModelError(source + ": mimic joint '" + j.name + "' follows '" + leader_name +
-                         "', which is " + jointTypeName(l.type) + "; expected a revolute, continuous or prismatic joint");
+                         "', which is " + jointTypeName(l.type) +
+                         "; expected a revolute, continuous or prismatic joint");
       j.mimic = Mimic{leader, multiplier, offset};
       break;
     }
@@ -372,12 +392,14 @@ RobotDescription loadUrdfString(const std::string& xml, const std::string& sourc
     Link& l = model.links[i];
     l.mass = ul->inertial->mass;
     if (!(l.mass >= 0.0) || !std::isfinite(l.mass))
-      throw ModelError(source + ": link '" + l.name + "' has mass " + std::to_string(l.mass) + "; expected >= 0");
+      throw ModelError(source + ": link '" + l.name + "' has mass " + std::to_string(l.mass) +
+                       "; expected >= 0");
     const Placement frame = toPlacement(ul->inertial->origin);
     l.com = frame.translation;
     Eigen::Matrix3d I;
-    I << ul->inertial->ixx, ul->inertial->ixy, ul->inertial->ixz, ul->inertial->ixy, ul->inertial->iyy,
-        ul->inertial->iyz, ul->inertial->ixz, ul->inertial->iyz, ul->inertial->izz;
+    I << ul->inertial->ixx, ul->inertial->ixy, ul->inertial->ixz, ul->inertial->ixy,
+        ul->inertial->iyy, ul->inertial->iyz, ul->inertial->ixz, ul->inertial->iyz,
+        ul->inertial->izz;
     l.inertia = frame.rotation * I * frame.rotation.transpose();
   }
 

@@ -54,7 +54,8 @@ void writeCached(const geometry::StpBv& volume, const std::string& dir, const st
 std::string stpbvCacheKey(const std::vector<Eigen::Vector3d>& points, const Radii& radii) {
   Fnv1a f;
   f.add(kStpBvCacheVersion, std::strlen(kStpBvCacheVersion));
-  for (const auto& p : points) f.add(p.data(), 3 * sizeof(double));
+  for (const auto& p : points)
+    f.add(p.data(), 3 * sizeof(double));
   f.add(&radii.r, sizeof radii.r);
   f.add(&radii.R, sizeof radii.R);
   char hex[17];
@@ -63,13 +64,16 @@ std::string stpbvCacheKey(const std::vector<Eigen::Vector3d>& points, const Radi
 }
 
 std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& robot,
-                                                const ProximityConfig& config, BodyBuildStats* stats) {
+                                                const ProximityConfig& config,
+                                                BodyBuildStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   std::set<std::string> links;
-  for (const auto& b : robot.bodies) links.insert(b.link);
+  for (const auto& b : robot.bodies)
+    links.insert(b.link);
   for (const auto& [link, radii] : config.overrides)
     if (!links.count(link))
-      throw ConfigError("proximity.overrides." + link + ": no body of that name (links with collision geometry only)");
+      throw ConfigError("proximity.overrides." + link +
+                        ": no body of that name (links with collision geometry only)");
 
   std::vector<CollisionBody> bodies;
   BodyBuildStats local;
@@ -79,9 +83,12 @@ std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& r
     body.link_index = geometry.link_index;
     const auto it = config.overrides.find(geometry.link);
     const Radii requested = it != config.overrides.end() ? it->second : config.radii;
-    const std::string file = config.cache_dir.empty()
-                                 ? ""
-                                 : (fs::path(config.cache_dir) / (geometry.link + "-" + stpbvCacheKey(geometry.points, requested) + ".txt")).string();
+    const std::string file =
+        config.cache_dir.empty()
+            ? ""
+            : (fs::path(config.cache_dir) /
+               (geometry.link + "-" + stpbvCacheKey(geometry.points, requested) + ".txt"))
+                  .string();
     if (!file.empty()) body.volume = readCached(file);
     if (body.volume) {
       body.from_cache = true;
@@ -92,7 +99,8 @@ std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& r
       options.R = requested.R;
       geometry::StpBvBuildReport report;
       try {
-        body.volume = std::make_shared<const geometry::StpBv>(geometry::buildStpBv(geometry.points, options, &report));
+        body.volume = std::make_shared<const geometry::StpBv>(
+            geometry::buildStpBv(geometry.points, options, &report));
       } catch (const std::exception& e) {
         throw ConfigError("body '" + geometry.link + "': cannot build its STP-BV: " + e.what());
       }
@@ -102,7 +110,8 @@ std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& r
     }
     body.radii = Radii{body.volume->smallRadius(), body.volume->bigRadius()};
     if (body.radii.R != requested.R && body.note.empty())
-      body.note = "R enlarged from " + std::to_string(requested.R) + " to " + std::to_string(body.radii.R);
+      body.note =
+          "R enlarged from " + std::to_string(requested.R) + " to " + std::to_string(body.radii.R);
     body.bound = body.volume->boundingSphere();
     bodies.push_back(std::move(body));
   }

@@ -18,9 +18,11 @@ namespace {
 /// Reads one YAML file, reporting problems as "FILE:LINE: KEY: ...".
 class Reader {
  public:
-  explicit Reader(std::string path) : path_(std::move(path)), dir_(fs::absolute(path_).parent_path().string()) {}
+  explicit Reader(std::string path)
+      : path_(std::move(path)), dir_(fs::absolute(path_).parent_path().string()) {}
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
+                         const std::string& what) const {
     std::ostringstream msg;
     msg << path_;
     if (node.IsDefined() && node.Mark().line >= 0) msg << ":" << node.Mark().line + 1;
@@ -28,13 +30,15 @@ class Reader {
     throw ConfigError(msg.str());
   }
 
-  void onlyKeys(const YAML::Node& map, const std::string& section, const std::set<std::string>& allowed) const {
+  void onlyKeys(const YAML::Node& map, const std::string& section,
+                const std::set<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, section, "expected a mapping");
     for (const auto& kv : map) {
       const std::string key = kv.first.as<std::string>();
       if (!allowed.count(key)) {
         std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        for (const auto& a : allowed)
+          list += (list.empty() ? "" : ", ") + a;
         fail(kv.first, section + "." + key, "unknown key; expected one of " + list);
       }
     }
@@ -52,7 +56,8 @@ class Reader {
 
   double positive(const YAML::Node& node, const std::string& key, const std::string& unit) const {
     const double v = number(node, key);
-    if (!(v > 0)) fail(node, key, "expected a positive number (" + unit + "), got " + scalarText(node));
+    if (!(v > 0))
+      fail(node, key, "expected a positive number (" + unit + "), got " + scalarText(node));
     return v;
   }
 
@@ -80,7 +85,8 @@ class Reader {
   }
 
   PairPattern pattern(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() != 2) fail(node, key, "expected a pair [A, B] of link names, globs or groups");
+    if (!node.IsSequence() || node.size() != 2)
+      fail(node, key, "expected a pair [A, B] of link names, globs or groups");
     return {text(node[0], key), text(node[1], key)};
   }
 
@@ -113,7 +119,8 @@ void readRobot(const Reader& in, const YAML::Node& node, RobotConfig& out) {
       out.package_paths[kv.first.as<std::string>()] =
           in.pathValue(kv.second, "robot.package_paths." + kv.first.as<std::string>());
   }
-  if (const auto f = node["floating_base"]) out.floating_base = in.boolean(f, "robot.floating_base");
+  if (const auto f = node["floating_base"])
+    out.floating_base = in.boolean(f, "robot.floating_base");
   if (const auto r = node["reference_posture"]) {
     if (!r.IsMap()) in.fail(r, "robot.reference_posture", "expected a mapping JOINT: VALUE");
     for (const auto& kv : r)
@@ -122,31 +129,45 @@ void readRobot(const Reader& in, const YAML::Node& node, RobotConfig& out) {
   }
 }
 
-Radii readRadii(const Reader& in, const YAML::Node& node, const std::string& key, const Radii& defaults) {
+Radii readRadii(const Reader& in, const YAML::Node& node, const std::string& key,
+                const Radii& defaults) {
   in.onlyKeys(node, key, {"r", "R"});
   Radii radii = defaults;
   if (node["r"]) radii.r = in.positive(node["r"], key + ".r", "m");
   if (node["R"]) radii.R = in.positive(node["R"], key + ".R", "m");
-  if (!(radii.R > radii.r)) in.fail(node, key, "expected r < R, got r = " + std::to_string(radii.r) + ", R = " + std::to_string(radii.R));
+  if (!(radii.R > radii.r))
+    in.fail(
+        node, key,
+        "expected r < R, got r = " + std::to_string(radii.r) + ", R = " + std::to_string(radii.R));
   return radii;
 }
 
 void readPairs(const Reader& in, const YAML::Node& node, PairsConfig& out) {
-  in.onlyKeys(node, "proximity.pairs", {"mode", "groups", "include", "exclude", "srdf", "samples", "seed", "activation"});
+  in.onlyKeys(node, "proximity.pairs",
+              {"mode", "groups", "include", "exclude", "srdf", "samples", "seed", "activation"});
   if (const auto m = node["mode"]) {
     const std::string mode = in.text(m, "proximity.pairs.mode");
-    if (mode == "explicit") out.mode = PairsConfig::Mode::Explicit;
-    else if (mode == "srdf") out.mode = PairsConfig::Mode::Srdf;
-    else if (mode == "all") out.mode = PairsConfig::Mode::All;
-    else if (mode == "automatic") out.mode = PairsConfig::Mode::Automatic;
-    else in.fail(m, "proximity.pairs.mode", "'" + mode + "'; expected explicit, srdf, all or automatic");
+    if (mode == "explicit")
+      out.mode = PairsConfig::Mode::Explicit;
+    else if (mode == "srdf")
+      out.mode = PairsConfig::Mode::Srdf;
+    else if (mode == "all")
+      out.mode = PairsConfig::Mode::All;
+    else if (mode == "automatic")
+      out.mode = PairsConfig::Mode::Automatic;
+    else
+      in.fail(m, "proximity.pairs.mode",
+              "'" + mode + "'; expected explicit, srdf, all or automatic");
   }
   if (const auto g = node["groups"]) {
     if (!g.IsMap()) in.fail(g, "proximity.pairs.groups", "expected a mapping GROUP: [links...]");
     for (const auto& kv : g) {
       const std::string name = kv.first.as<std::string>();
-      if (!kv.second.IsSequence()) in.fail(kv.second, "proximity.pairs.groups." + name, "expected a list of link names or globs");
-      for (const auto& item : kv.second) out.groups[name].push_back(in.text(item, "proximity.pairs.groups." + name));
+      if (!kv.second.IsSequence())
+        in.fail(kv.second, "proximity.pairs.groups." + name,
+                "expected a list of link names or globs");
+      for (const auto& item : kv.second)
+        out.groups[name].push_back(in.text(item, "proximity.pairs.groups." + name));
     }
   }
   for (const char* list : {"include", "exclude"}) {
@@ -154,7 +175,8 @@ void readPairs(const Reader& in, const YAML::Node& node, PairsConfig& out) {
     if (!l) continue;
     const std::string key = std::string("proximity.pairs.") + list;
     if (!l.IsSequence()) in.fail(l, key, "expected a list of pairs [A, B]");
-    for (const auto& item : l) (std::string(list) == "include" ? out.include : out.exclude).push_back(in.pattern(item, key));
+    for (const auto& item : l)
+      (std::string(list) == "include" ? out.include : out.exclude).push_back(in.pattern(item, key));
   }
   if (const auto s = node["srdf"]) out.srdf = in.pathValue(s, "proximity.pairs.srdf");
   if (out.mode == PairsConfig::Mode::Srdf && out.srdf.empty())
@@ -165,25 +187,32 @@ void readPairs(const Reader& in, const YAML::Node& node, PairsConfig& out) {
     const double v = in.positive(n, "proximity.pairs.samples", "configurations");
     out.samples = static_cast<int>(v);
   }
-  if (const auto n = node["seed"]) out.seed = static_cast<unsigned>(in.nonNegative(n, "proximity.pairs.seed"));
+  if (const auto n = node["seed"])
+    out.seed = static_cast<unsigned>(in.nonNegative(n, "proximity.pairs.seed"));
   if (const auto a = node["activation"]) {
-    if (!a.IsSequence()) in.fail(a, "proximity.pairs.activation", "expected a list of {pair: [A, B], distance: D}");
+    if (!a.IsSequence())
+      in.fail(a, "proximity.pairs.activation", "expected a list of {pair: [A, B], distance: D}");
     for (const auto& item : a) {
       in.onlyKeys(item, "proximity.pairs.activation[]", {"pair", "distance"});
-      if (!item["pair"] || !item["distance"]) in.fail(item, "proximity.pairs.activation[]", "expected pair and distance");
-      out.activation_overrides.emplace_back(in.pattern(item["pair"], "proximity.pairs.activation[].pair"),
-                                            in.nonNegative(item["distance"], "proximity.pairs.activation[].distance"));
+      if (!item["pair"] || !item["distance"])
+        in.fail(item, "proximity.pairs.activation[]", "expected pair and distance");
+      out.activation_overrides.emplace_back(
+          in.pattern(item["pair"], "proximity.pairs.activation[].pair"),
+          in.nonNegative(item["distance"], "proximity.pairs.activation[].distance"));
     }
   }
 }
 
 ObstacleConfig readObstacle(const Reader& in, const YAML::Node& node, int index) {
   const std::string key = "proximity.obstacles[" + std::to_string(index) + "]";
-  in.onlyKeys(node, key, {"name", "shape", "radius", "length", "size", "points", "frame", "pose", "activation_distance"});
+  in.onlyKeys(node, key,
+              {"name", "shape", "radius", "length", "size", "points", "frame", "pose",
+               "activation_distance"});
   ObstacleConfig o;
   if (!node["name"]) in.fail(node, key + ".name", "missing");
   o.name = in.text(node["name"], key + ".name");
-  if (!node["shape"]) in.fail(node, key + ".shape", "missing; expected sphere, box, capsule or convex");
+  if (!node["shape"])
+    in.fail(node, key + ".shape", "missing; expected sphere, box, capsule or convex");
   o.shape = in.text(node["shape"], key + ".shape");
   if (o.shape == "sphere" || o.shape == "capsule") {
     if (!node["radius"]) in.fail(node, key + ".radius", "missing");
@@ -195,29 +224,37 @@ ObstacleConfig readObstacle(const Reader& in, const YAML::Node& node, int index)
   } else if (o.shape == "box") {
     if (!node["size"]) in.fail(node, key + ".size", "missing; expected [x, y, z] full sizes");
     o.size = in.vector3(node["size"], key + ".size");
-    if (!(o.size.minCoeff() > 0)) in.fail(node["size"], key + ".size", "expected positive sizes (m)");
+    if (!(o.size.minCoeff() > 0))
+      in.fail(node["size"], key + ".size", "expected positive sizes (m)");
   } else if (o.shape == "convex") {
     if (!node["points"] || !node["points"].IsSequence() || node["points"].size() == 0)
       in.fail(node, key + ".points", "missing; expected a list of [x, y, z]");
-    for (const auto& p : node["points"]) o.points.push_back(in.vector3(p, key + ".points"));
+    for (const auto& p : node["points"])
+      o.points.push_back(in.vector3(p, key + ".points"));
   } else {
-    in.fail(node["shape"], key + ".shape", "'" + o.shape + "'; expected sphere, box, capsule or convex");
+    in.fail(node["shape"], key + ".shape",
+            "'" + o.shape + "'; expected sphere, box, capsule or convex");
   }
   if (node["frame"]) o.frame = in.text(node["frame"], key + ".frame");
   o.pose << 0, 0, 0, 0, 0, 0, 1;
   if (const auto p = node["pose"]) {
     if (!p.IsSequence() || (p.size() != 3 && p.size() != 7))
       in.fail(p, key + ".pose", "expected [x, y, z] or [x, y, z, qx, qy, qz, qw]");
-    for (size_t i = 0; i < p.size(); ++i) o.pose[static_cast<int>(i)] = in.number(p[i], key + ".pose");
-    if (std::abs(o.pose.tail<4>().norm() - 1.0) > 1e-6) in.fail(p, key + ".pose", "quaternion is not of unit norm");
+    for (size_t i = 0; i < p.size(); ++i)
+      o.pose[static_cast<int>(i)] = in.number(p[i], key + ".pose");
+    if (std::abs(o.pose.tail<4>().norm() - 1.0) > 1e-6)
+      in.fail(p, key + ".pose", "quaternion is not of unit norm");
   }
-  if (node["activation_distance"]) o.activation_distance = in.nonNegative(node["activation_distance"], key + ".activation_distance");
+  if (node["activation_distance"])
+    o.activation_distance =
+        in.nonNegative(node["activation_distance"], key + ".activation_distance");
   return o;
 }
 
 void readProximity(const Reader& in, const YAML::Node& node, ProximityConfig& out) {
-  in.onlyKeys(node, "proximity", {"radii", "overrides", "activation_distance", "monitoring_distance", "cache",
-                                  "pairs", "obstacles", "max_obstacles"});
+  in.onlyKeys(node, "proximity",
+              {"radii", "overrides", "activation_distance", "monitoring_distance", "cache", "pairs",
+               "obstacles", "max_obstacles"});
   if (const auto r = node["radii"]) out.radii = readRadii(in, r, "proximity.radii", out.radii);
   if (const auto o = node["overrides"]) {
     if (!o.IsMap()) in.fail(o, "proximity.overrides", "expected a mapping LINK: {r, R}");
@@ -226,8 +263,10 @@ void readProximity(const Reader& in, const YAML::Node& node, ProximityConfig& ou
       out.overrides[link] = readRadii(in, kv.second, "proximity.overrides." + link, out.radii);
     }
   }
-  if (const auto a = node["activation_distance"]) out.activation_distance = in.nonNegative(a, "proximity.activation_distance");
-  if (const auto m = node["monitoring_distance"]) out.monitoring_distance = in.nonNegative(m, "proximity.monitoring_distance");
+  if (const auto a = node["activation_distance"])
+    out.activation_distance = in.nonNegative(a, "proximity.activation_distance");
+  if (const auto m = node["monitoring_distance"])
+    out.monitoring_distance = in.nonNegative(m, "proximity.monitoring_distance");
   if (out.monitoring_distance < out.activation_distance)
     in.fail(node, "proximity.monitoring_distance", "expected >= activation_distance");
   if (const auto c = node["cache"]) {
@@ -235,11 +274,13 @@ void readProximity(const Reader& in, const YAML::Node& node, ProximityConfig& ou
     out.cache_dir = value.empty() || value == "none" ? "" : resolveConfigPath(value, in.dir());
   }
   if (const auto p = node["pairs"]) readPairs(in, p, out.pairs);
-  if (const auto m = node["max_obstacles"]) out.max_obstacles = static_cast<int>(in.positive(m, "proximity.max_obstacles", "count"));
+  if (const auto m = node["max_obstacles"])
+    out.max_obstacles = static_cast<int>(in.positive(m, "proximity.max_obstacles", "count"));
   if (const auto obs = node["obstacles"]) {
     if (!obs.IsSequence()) in.fail(obs, "proximity.obstacles", "expected a list");
     int i = 0;
-    for (const auto& o : obs) out.obstacles.push_back(readObstacle(in, o, i++));
+    for (const auto& o : obs)
+      out.obstacles.push_back(readObstacle(in, o, i++));
     if (static_cast<int>(out.obstacles.size()) > out.max_obstacles)
       in.fail(obs, "proximity.obstacles", "more obstacles than max_obstacles");
   }
@@ -288,7 +329,8 @@ DeploymentConfig loadDeploymentConfig(const std::string& path) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
   const Reader in(path);
-  if (!root.IsMap()) in.fail(root, "(top level)", "expected a mapping with robot: and proximity: sections");
+  if (!root.IsMap())
+    in.fail(root, "(top level)", "expected a mapping with robot: and proximity: sections");
   DeploymentConfig config;
   config.path = path;
   if (!root["robot"]) in.fail(root, "robot", "missing section");

@@ -11,24 +11,31 @@ std::shared_ptr<const geometry::ConvexShape> makeObstacleShape(const ObstacleCon
     if (c.shape == "box") return std::make_shared<geometry::Box>(c.size);
     if (c.shape == "capsule") return std::make_shared<geometry::Capsule>(c.radius, c.length);
     if (c.shape == "convex")
-      return std::make_shared<geometry::ConvexPolytope>(geometry::ConvexPolytope::fromPoints(c.points));
+      return std::make_shared<geometry::ConvexPolytope>(
+          geometry::ConvexPolytope::fromPoints(c.points));
   } catch (const std::exception& e) {
     throw ConfigError("obstacle '" + c.name + "': " + e.what());
   }
-  throw ConfigError("obstacle '" + c.name + "': shape '" + c.shape + "'; expected sphere, box, capsule or convex");
+  throw ConfigError("obstacle '" + c.name + "': shape '" + c.shape +
+                    "'; expected sphere, box, capsule or convex");
 }
 
-Obstacle makeObstacle(const ObstacleConfig& c, const model::Model& model, double default_activation) {
+Obstacle makeObstacle(const ObstacleConfig& c, const model::Model& model,
+                      double default_activation) {
   Obstacle o;
   o.name = c.name;
   o.shape = makeObstacleShape(c);
   if (c.frame != "world") {
     o.link = model.linkIndex(c.frame);
-    if (o.link < 0) throw ConfigError("obstacle '" + c.name + "': frame '" + c.frame + "' is neither 'world' nor a link");
+    if (o.link < 0)
+      throw ConfigError("obstacle '" + c.name + "': frame '" + c.frame +
+                        "' is neither 'world' nor a link");
   }
   o.pose.setIdentity();
   o.pose.translation() = c.pose.head<3>();
-  o.pose.linear() = Eigen::Quaterniond(c.pose[6], c.pose[3], c.pose[4], c.pose[5]).normalized().toRotationMatrix();
+  o.pose.linear() = Eigen::Quaterniond(c.pose[6], c.pose[3], c.pose[4], c.pose[5])
+                        .normalized()
+                        .toRotationMatrix();
   o.activation_distance = c.activation_distance.value_or(default_activation);
   return o;
 }
@@ -37,7 +44,8 @@ ObstacleSet::ObstacleSet(int capacity) : slots_(static_cast<size_t>(capacity < 0
 
 int ObstacleSet::size() const {
   int n = 0;
-  for (const auto& s : slots_) n += s.used ? 1 : 0;
+  for (const auto& s : slots_)
+    n += s.used ? 1 : 0;
   return n;
 }
 
@@ -50,8 +58,10 @@ int ObstacleSet::find(const std::string& name) const {
 int ObstacleSet::add(Obstacle obstacle) {
   if (obstacle.name.empty()) throw ConfigError("obstacle: expected a non-empty name");
   if (!obstacle.shape) throw ConfigError("obstacle '" + obstacle.name + "': no shape");
-  if (!obstacle.pose.matrix().allFinite()) throw ConfigError("obstacle '" + obstacle.name + "': pose is not finite");
-  if (find(obstacle.name) >= 0) throw ConfigError("obstacle '" + obstacle.name + "' exists already; move or remove it");
+  if (!obstacle.pose.matrix().allFinite())
+    throw ConfigError("obstacle '" + obstacle.name + "': pose is not finite");
+  if (find(obstacle.name) >= 0)
+    throw ConfigError("obstacle '" + obstacle.name + "' exists already; move or remove it");
   for (int i = 0; i < capacity(); ++i) {
     if (slots_[i].used) continue;
     slots_[i].used = true;
@@ -59,8 +69,8 @@ int ObstacleSet::add(Obstacle obstacle) {
     slots_[i].obstacle = std::move(obstacle);
     return i;
   }
-  throw ConfigError("obstacle '" + obstacle.name + "': the set is full (" + std::to_string(capacity()) +
-                    " obstacles, proximity.max_obstacles)");
+  throw ConfigError("obstacle '" + obstacle.name + "': the set is full (" +
+                    std::to_string(capacity()) + " obstacles, proximity.max_obstacles)");
 }
 
 void ObstacleSet::move(const std::string& name, const Eigen::Isometry3d& pose) {

@@ -17,7 +17,8 @@ namespace clearance::proximity {
 namespace {
 
 int findRoot(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  while (parent[x] != x)
+    x = parent[x] = parent[parent[x]];
   return x;
 }
 
@@ -29,16 +30,23 @@ std::string pairName(const std::vector<CollisionBody>& bodies, int a, int b) {
 std::map<std::pair<std::string, std::string>, std::string> readSrdf(const std::string& path) {
   tinyxml2::XMLDocument doc;
   if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS)
-    throw ConfigError("SRDF '" + path + "': " + (doc.ErrorID() == tinyxml2::XML_ERROR_FILE_NOT_FOUND ? "no such file" : std::string("malformed XML: ") + doc.ErrorStr()));
+    throw ConfigError("SRDF '" + path + "': " +
+                      (doc.ErrorID() == tinyxml2::XML_ERROR_FILE_NOT_FOUND
+                           ? "no such file"
+                           : std::string("malformed XML: ") + doc.ErrorStr()));
   const auto* robot = doc.FirstChildElement("robot");
   if (!robot) throw ConfigError("SRDF '" + path + "': no <robot> element");
   std::map<std::pair<std::string, std::string>, std::string> out;
-  for (auto* e = robot->FirstChildElement("disable_collisions"); e; e = e->NextSiblingElement("disable_collisions")) {
+  for (auto* e = robot->FirstChildElement("disable_collisions"); e;
+       e = e->NextSiblingElement("disable_collisions")) {
     const char* l1 = e->Attribute("link1");
     const char* l2 = e->Attribute("link2");
-    if (!l1 || !l2) throw ConfigError("SRDF '" + path + "' line " + std::to_string(e->GetLineNum()) + ": disable_collisions needs link1 and link2");
+    if (!l1 || !l2)
+      throw ConfigError("SRDF '" + path + "' line " + std::to_string(e->GetLineNum()) +
+                        ": disable_collisions needs link1 and link2");
     const char* reason = e->Attribute("reason");
-    const std::string why = std::string("SRDF disable_collisions") + (reason ? std::string(" (") + reason + ")" : "");
+    const std::string why =
+        std::string("SRDF disable_collisions") + (reason ? std::string(" (") + reason + ")" : "");
     out[std::minmax(std::string(l1), std::string(l2))] = why;
   }
   return out;
@@ -46,15 +54,18 @@ std::map<std::pair<std::string, std::string>, std::string> readSrdf(const std::s
 
 }  // namespace
 
-std::vector<BodyRelation> bodyRelations(const model::Model& model, const std::vector<CollisionBody>& bodies) {
+std::vector<BodyRelation> bodyRelations(const model::Model& model,
+                                        const std::vector<CollisionBody>& bodies) {
   const int nl = model.nlinks();
   // Rigid groups: links joined by fixed joints.
   std::vector<int> parent(nl);
   std::iota(parent.begin(), parent.end(), 0);
   for (int i = 1; i < nl; ++i)
-    if (model.joints[i].type == model::JointType::Fixed) parent[findRoot(parent, i)] = findRoot(parent, model.joints[i].parent_link);
+    if (model.joints[i].type == model::JointType::Fixed)
+      parent[findRoot(parent, i)] = findRoot(parent, model.joints[i].parent_link);
   std::vector<bool> has_geometry(nl, false);
-  for (const auto& b : bodies) has_geometry[findRoot(parent, b.link_index)] = true;
+  for (const auto& b : bodies)
+    has_geometry[findRoot(parent, b.link_index)] = true;
 
   // Graph of rigid groups through moving joints; groups without geometry are contracted (their
   // neighbours become adjacent to each other), as MoveIt's default collision matrix does.
@@ -83,10 +94,13 @@ std::vector<BodyRelation> bodyRelations(const model::Model& model, const std::ve
   std::vector<BodyRelation> out(static_cast<size_t>(n) * n, BodyRelation::Separate);
   for (int a = 0; a < n; ++a) {
     for (int b = 0; b < n; ++b) {
-      const int ga = findRoot(parent, bodies[a].link_index), gb = findRoot(parent, bodies[b].link_index);
+      const int ga = findRoot(parent, bodies[a].link_index),
+                gb = findRoot(parent, bodies[b].link_index);
       BodyRelation r = BodyRelation::Separate;
-      if (ga == gb) r = BodyRelation::SameRigidBody;
-      else if (adjacent[ga].count(gb)) r = BodyRelation::Adjacent;
+      if (ga == gb)
+        r = BodyRelation::SameRigidBody;
+      else if (adjacent[ga].count(gb))
+        r = BodyRelation::Adjacent;
       out[static_cast<size_t>(a) * n + b] = r;
     }
   }
@@ -107,15 +121,17 @@ std::vector<int> matchBodies(const std::string& pattern, const std::vector<Colli
       }
     }
     if (!any)
-      throw ConfigError(key + ": '" + glob + "'" + (glob != pattern ? " (in group '" + pattern + "')" : "") +
-                        " matches no body; expected a link with collision geometry, a glob or a group name");
+      throw ConfigError(
+          key + ": '" + glob + "'" + (glob != pattern ? " (in group '" + pattern + "')" : "") +
+          " matches no body; expected a link with collision geometry, a glob or a group name");
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
-PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>& bodies, const ProximityConfig& config) {
+PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>& bodies,
+                     const ProximityConfig& config) {
   const PairsConfig& pc = config.pairs;
   const int n = static_cast<int>(bodies.size());
   const std::vector<BodyRelation> relation = bodyRelations(model, bodies);
@@ -139,13 +155,17 @@ PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>
     }
   } else {
     for (int a = 0; a < n; ++a)
-      for (int b = a + 1; b < n; ++b) chosen.insert({a, b});
+      for (int b = a + 1; b < n; ++b)
+        chosen.insert({a, b});
   }
   for (const auto& [a, b] : chosen) {
     const BodyRelation r = relation[static_cast<size_t>(a) * n + b];
-    if (r == BodyRelation::SameRigidBody) excluded[{a, b}] = "same rigid body (fixed joints only)";
-    else if (r == BodyRelation::Adjacent) excluded[{a, b}] = "adjacent (one joint between them; joint limits cover it)";
-    else candidates.emplace_back(a, b);
+    if (r == BodyRelation::SameRigidBody)
+      excluded[{a, b}] = "same rigid body (fixed joints only)";
+    else if (r == BodyRelation::Adjacent)
+      excluded[{a, b}] = "adjacent (one joint between them; joint limits cover it)";
+    else
+      candidates.emplace_back(a, b);
   }
   for (const auto& p : pc.exclude) {
     for (const auto& ab : patternPairs(p, "proximity.pairs.exclude")) {
@@ -173,7 +193,8 @@ PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>
     model::Data data(model);
     std::vector<Eigen::Isometry3d> pose(bodies.size());
     for (int s = 0; s < pc.samples; ++s) {
-      const Eigen::VectorXd q = model::randomConfiguration(model, pc.seed * 100003u + static_cast<unsigned>(s));
+      const Eigen::VectorXd q =
+          model::randomConfiguration(model, pc.seed * 100003u + static_cast<unsigned>(s));
       model::forwardKinematics(model, data, q);
       for (int i = 0; i < n; ++i) {
         pose[i].setIdentity();
@@ -182,7 +203,8 @@ PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>
       }
       for (size_t k = 0; k < open.size(); ++k) {
         const auto [a, b] = open[k];
-        const auto r = geometry::computeDistance(*bodies[a].volume, pose[a], *bodies[b].volume, pose[b], caches[k]);
+        const auto r = geometry::computeDistance(*bodies[a].volume, pose[a], *bodies[b].volume,
+                                                 pose[b], caches[k]);
         closest[k] = std::min(closest[k], r.distance);
         in_contact[k] += r.distance <= 0.0 ? 1 : 0;
       }
@@ -193,8 +215,8 @@ PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>
         why << "in contact in all " << pc.samples << " sampled configurations";
         excluded[open[k]] = why.str();
       } else if (closest[k] > config.monitoring_distance) {
-        why << "never within the monitoring distance (" << config.monitoring_distance << " m) in " << pc.samples
-            << " sampled configurations (closest " << closest[k] << " m)";
+        why << "never within the monitoring distance (" << config.monitoring_distance << " m) in "
+            << pc.samples << " sampled configurations (closest " << closest[k] << " m)";
         excluded[open[k]] = why.str();
       }
     }
@@ -208,10 +230,12 @@ PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>
       for (const auto& ab : patternPairs(pattern, "proximity.pairs.activation"))
         if (ab == std::make_pair(a, b)) p.activation_distance = distance;
     if (p.activation_distance > config.monitoring_distance)
-      throw ConfigError("pair " + pairName(bodies, a, b) + ": activation distance above monitoring_distance");
+      throw ConfigError("pair " + pairName(bodies, a, b) +
+                        ": activation distance above monitoring_distance");
     set.pairs.push_back(p);
   }
-  for (const auto& [ab, reason] : excluded) set.excluded.push_back({ab.first, ab.second, reason});
+  for (const auto& [ab, reason] : excluded)
+    set.excluded.push_back({ab.first, ab.second, reason});
   return set;
 }
 

@@ -6,9 +6,13 @@
 
 namespace clearance::proximity {
 
-ProximityModel::ProximityModel(std::vector<CollisionBody> bodies, PairSet pairs, int nv, int max_obstacles,
-                               ProximitySettings settings)
-    : bodies_(std::move(bodies)), pairs_(std::move(pairs)), nv_(nv), max_obstacles_(max_obstacles), settings_(settings) {}
+ProximityModel::ProximityModel(std::vector<CollisionBody> bodies, PairSet pairs, int nv,
+                               int max_obstacles, ProximitySettings settings)
+    : bodies_(std::move(bodies)),
+      pairs_(std::move(pairs)),
+      nv_(nv),
+      max_obstacles_(max_obstacles),
+      settings_(settings) {}
 
 int ProximityModel::bodyIndex(const std::string& link) const {
   for (int i = 0; i < static_cast<int>(bodies_.size()); ++i)
@@ -30,7 +34,8 @@ ProximityData::ProximityData(const ProximityModel& model)
     self_pairs[k].activation_distance = p.activation_distance;
     self_pairs[k].gradient = Eigen::VectorXd::Zero(model.nv());
   }
-  for (auto& r : obstacle_pairs) r.gradient = Eigen::VectorXd::Zero(model.nv());
+  for (auto& r : obstacle_pairs)
+    r.gradient = Eigen::VectorXd::Zero(model.nv());
 }
 
 namespace {
@@ -77,13 +82,14 @@ void evaluatePair(const ProximityModel& model, const model::Model& robot, const 
   // (eq. 2-3); n points from b toward a, so moving a along n increases δ.
   out.gradient.setZero();
   model::addProjectedPointJacobian(robot, kin, link_a, r.point_a, r.normal, 1.0, out.gradient);
-  if (link_b >= 0) model::addProjectedPointJacobian(robot, kin, link_b, r.point_b, r.normal, -1.0, out.gradient);
+  if (link_b >= 0)
+    model::addProjectedPointJacobian(robot, kin, link_b, r.point_b, r.normal, -1.0, out.gradient);
 }
 
 }  // namespace
 
-void computeProximity(const ProximityModel& model, const model::Model& robot, const model::Data& kin,
-                      const ObstacleSet& obstacles, ProximityData& data) {
+void computeProximity(const ProximityModel& model, const model::Model& robot,
+                      const model::Data& kin, const ObstacleSet& obstacles, ProximityData& data) {
   const auto& bodies = model.bodies();
   const int nb = static_cast<int>(bodies.size());
   for (int i = 0; i < nb; ++i) {
@@ -119,7 +125,8 @@ void computeProximity(const ProximityModel& model, const model::Model& robot, co
       pose_o = T * o->pose;
     }
     for (int i = 0; i < nb; ++i) {
-      if (bodies[i].link_index == o->link) continue;  // an obstacle held by a body is not its collision
+      if (bodies[i].link_index == o->link)
+        continue;  // an obstacle held by a body is not its collision
       geometry::DistanceCache& cache = data.obstacle_caches[static_cast<size_t>(slot) * nb + i];
       if (fresh) cache.reset();
       PairResult& out = data.obstacle_pairs[data.obstacle_pair_count++];
@@ -131,8 +138,8 @@ void computeProximity(const ProximityModel& model, const model::Model& robot, co
       out.body_b = -1;
       out.obstacle = slot;
       out.activation_distance = o->activation_distance;
-      evaluatePair(model, robot, kin, *bodies[i].volume, data.body_pose[i], bodies[i].link_index, *o->shape, pose_o,
-                   o->link, cache, out, data);
+      evaluatePair(model, robot, kin, *bodies[i].volume, data.body_pose[i], bodies[i].link_index,
+                   *o->shape, pose_o, o->link, cache, out, data);
       if (out.distance < data.min_distance) data.min_distance = out.distance;
     }
   }

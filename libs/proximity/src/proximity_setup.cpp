@@ -8,14 +8,16 @@ ProximitySetup buildProximitySetup(const DeploymentConfig& config) {
   ProximitySetup setup;
   setup.config = config;
   model::LoadOptions options;
-  for (const auto& [name, dir] : config.robot.package_paths) options.package_paths.add(name, dir);
+  for (const auto& [name, dir] : config.robot.package_paths)
+    options.package_paths.add(name, dir);
   options.floating_base = config.robot.floating_base;
   setup.robot = model::loadUrdf(config.robot.urdf, options);
   const model::Model& m = setup.robot.model;
   for (const auto& [joint, value] : config.robot.reference_posture) {
     const int j = m.jointIndex(joint);
     if (j < 0 || m.joints[j].q_index < 0 || m.joints[j].type == model::JointType::Floating)
-      throw ConfigError(config.path + ": robot.reference_posture." + joint + ": no actuated joint of that name");
+      throw ConfigError(config.path + ": robot.reference_posture." + joint +
+                        ": no actuated joint of that name");
   }
 
   const ProximityConfig& pc = config.proximity;
@@ -23,16 +25,19 @@ ProximitySetup buildProximitySetup(const DeploymentConfig& config) {
   PairSet pairs = buildPairSet(m, bodies, pc);
   ProximitySettings settings;
   settings.monitoring_distance = pc.monitoring_distance;
-  setup.proximity = std::make_unique<ProximityModel>(std::move(bodies), std::move(pairs), m.nv, pc.max_obstacles, settings);
+  setup.proximity = std::make_unique<ProximityModel>(std::move(bodies), std::move(pairs), m.nv,
+                                                     pc.max_obstacles, settings);
   setup.obstacles = std::make_unique<ObstacleSet>(pc.max_obstacles);
-  for (const auto& o : pc.obstacles) setup.obstacles->add(makeObstacle(o, m, 0.1));
+  for (const auto& o : pc.obstacles)
+    setup.obstacles->add(makeObstacle(o, m, 0.1));
   return setup;
 }
 
 Eigen::VectorXd ProximitySetup::referenceConfiguration() const {
   const model::Model& m = robot.model;
   Eigen::VectorXd q = m.neutralConfiguration();
-  for (const auto& [joint, value] : config.robot.reference_posture) q[m.joints[m.jointIndex(joint)].q_index] = value;
+  for (const auto& [joint, value] : config.robot.reference_posture)
+    q[m.joints[m.jointIndex(joint)].q_index] = value;
   return q;
 }
 

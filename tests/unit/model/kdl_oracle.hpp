@@ -2,6 +2,7 @@
 // Orocos KDL as a test-only oracle for forward kinematics and Jacobians, with joints matched to
 // ours by name (mimic joints, which KDL treats as independent, get their followed value).
 
+#include <urdf_parser/urdf_parser.h>
 #include <Eigen/Core>
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
@@ -13,7 +14,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <urdf_parser/urdf_parser.h>
 
 #include "clearance/model/kinematics.hpp"
 #include "clearance/model/model.hpp"
@@ -24,7 +24,8 @@ class KdlOracle {
  public:
   KdlOracle(const std::string& urdf_xml, const model::Model& ours) : ours_(ours) {
     const urdf::ModelInterfaceSharedPtr m = urdf::parseURDF(urdf_xml);
-    if (!m || !kdl_parser::treeFromUrdfModel(*m, tree_)) throw std::runtime_error("KDL could not load the URDF");
+    if (!m || !kdl_parser::treeFromUrdfModel(*m, tree_))
+      throw std::runtime_error("KDL could not load the URDF");
     for (const auto& [name, element] : tree_.getSegments()) {
       const KDL::Segment& seg = GetTreeElementSegment(element);
       if (seg.getJoint().getType() != KDL::Joint::None)
@@ -49,19 +50,22 @@ class KdlOracle {
   }
 
   /// Pose of `link` relative to the URDF root, (rotation, position).
-  void pose(const KDL::JntArray& qk, const std::string& link, Eigen::Matrix3d& R, Eigen::Vector3d& p) const {
+  void pose(const KDL::JntArray& qk, const std::string& link, Eigen::Matrix3d& R,
+            Eigen::Vector3d& p) const {
     KDL::Frame f;
     if (fk_->JntToCart(qk, f, link) < 0) throw std::runtime_error("KDL FK failed for " + link);
     for (int r = 0; r < 3; ++r) {
       p[r] = f.p(r);
-      for (int c = 0; c < 3; ++c) R(r, c) = f.M(r, c);
+      for (int c = 0; c < 3; ++c)
+        R(r, c) = f.M(r, c);
     }
   }
 
   /// KDL's Jacobian of `link` (root frame, at the link origin) mapped onto our v columns.
   Eigen::MatrixXd jacobian(const KDL::JntArray& qk, const std::string& link) const {
     KDL::Jacobian jk(tree_.getNrOfJoints());
-    if (jac_->JntToJac(qk, jk, link) < 0) throw std::runtime_error("KDL Jacobian failed for " + link);
+    if (jac_->JntToJac(qk, jk, link) < 0)
+      throw std::runtime_error("KDL Jacobian failed for " + link);
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, ours_.nv);
     for (const auto& [name, qnr] : qnr_) {
       const int ji = ours_.jointIndex(name);

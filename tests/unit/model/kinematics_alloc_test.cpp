@@ -27,7 +27,8 @@ TEST(KinematicsAllocations, NoneAfterTheWorkspaceIsBuilt) {
   testing::AllocationScope scope;
   for (int k = 0; k < 10; ++k) {
     model::forwardKinematics(m, data, q);
-    for (int l = 0; l < m.nlinks(); ++l) model::linkJacobian(m, data, l, J6);
+    for (int l = 0; l < m.nlinks(); ++l)
+      model::linkJacobian(m, data, l, J6);
     model::pointJacobian(m, data, m.nlinks() - 1, data.link_position.back(), J3);
     model::addProjectedPointJacobian(m, data, m.nlinks() - 1, data.link_position.back(), n, 1.0, g);
     com = model::centerOfMass(m, data);

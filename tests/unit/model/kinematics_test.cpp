@@ -65,7 +65,8 @@ std::vector<Eigen::MatrixXd> finiteDifferenceJacobians(const Model& m, const Eig
     model::forwardKinematics(m, minus, qm);
     for (int l = 0; l < m.nlinks(); ++l) {
       J[l].col(c).head<3>() = (plus.link_position[l] - minus.link_position[l]) / (2 * kFdStep);
-      J[l].col(c).tail<3>() = rotationDifference(plus.link_rotation[l], minus.link_rotation[l]) / (2 * kFdStep);
+      J[l].col(c).tail<3>() =
+          rotationDifference(plus.link_rotation[l], minus.link_rotation[l]) / (2 * kFdStep);
     }
   }
   return J;
@@ -75,7 +76,9 @@ class KinematicsOnRobot : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     robot_ = robotByName(GetParam());
-    if (!robot_) GTEST_SKIP() << "model '" << GetParam() << "' not found: set CLEARANCE_SHARED to the shared/ folder";
+    if (!robot_)
+      GTEST_SKIP() << "model '" << GetParam()
+                   << "' not found: set CLEARANCE_SHARED to the shared/ folder";
   }
   std::optional<testing::TestRobot> robot_;
 };
@@ -101,7 +104,8 @@ TEST_P(KinematicsOnRobot, FixedBaseMatchesKdl) {
       worst_pose = std::max({worst_pose, (p - data.link_position[l]).cwiseAbs().maxCoeff(),
                              (R - data.link_rotation[l]).cwiseAbs().maxCoeff()});
       model::linkJacobian(m, data, l, J);
-      worst_jac = std::max(worst_jac, (kdl.jacobian(qk, m.links[l].name) - J).cwiseAbs().maxCoeff());
+      worst_jac =
+          std::max(worst_jac, (kdl.jacobian(qk, m.links[l].name) - J).cwiseAbs().maxCoeff());
     }
   }
   EXPECT_GT(compared_links, 0);
@@ -128,8 +132,9 @@ TEST_P(KinematicsOnRobot, FloatingBaseMatchesKdlComposedWithTheBase) {
       Eigen::Matrix3d R;
       Eigen::Vector3d p;
       kdl.pose(qk, m.links[l].name, R, p);
-      worst_pose = std::max({worst_pose, (pb + Rb * p - data.link_position[l]).cwiseAbs().maxCoeff(),
-                             (Rb * R - data.link_rotation[l]).cwiseAbs().maxCoeff()});
+      worst_pose =
+          std::max({worst_pose, (pb + Rb * p - data.link_position[l]).cwiseAbs().maxCoeff(),
+                    (Rb * R - data.link_rotation[l]).cwiseAbs().maxCoeff()});
       // Joint columns: KDL's (root frame) rotated into the world; the base's 6 columns are
       // checked against finite differences below.
       model::linkJacobian(m, data, l, J);
@@ -192,7 +197,8 @@ TEST_P(KinematicsOnRobot, PointAndCenterOfMassJacobiansMatchFiniteDifferences) {
       const Eigen::Vector3d pp = plus.link_position[link] + plus.link_rotation[link] * local;
       const Eigen::Vector3d pm = minus.link_position[link] + minus.link_rotation[link] * local;
       EXPECT_LT(((pp - pm) / (2 * kFdStep) - Jp.col(c)).cwiseAbs().maxCoeff(), kFdTolerance);
-      const Eigen::Vector3d dc = (model::centerOfMass(m, plus) - model::centerOfMass(m, minus)) / (2 * kFdStep);
+      const Eigen::Vector3d dc =
+          (model::centerOfMass(m, plus) - model::centerOfMass(m, minus)) / (2 * kFdStep);
       EXPECT_LT((dc - Jc.col(c)).cwiseAbs().maxCoeff(), kFdTolerance);
     }
   }

@@ -22,27 +22,34 @@ using model::ModelError;
 
 /// A link with an inertial, optionally a box collision.
 std::string link(const std::string& name, bool box = false) {
-  std::string s = "<link name='" + name + "'><inertial><mass value='1'/><origin xyz='0.01 0.02 0.03'/>"
+  std::string s = "<link name='" + name +
+                  "'><inertial><mass value='1'/><origin xyz='0.01 0.02 0.03'/>"
                   "<inertia ixx='0.01' iyy='0.01' izz='0.01' ixy='0' ixz='0' iyz='0'/></inertial>";
-  if (box) s += "<collision><origin xyz='0 0 0.1' rpy='0 0 0.3'/><geometry><box size='0.1 0.2 0.3'/></geometry></collision>";
+  if (box)
+    s += "<collision><origin xyz='0 0 0.1' rpy='0 0 0.3'/><geometry><box size='0.1 0.2 "
+         "0.3'/></geometry></collision>";
   return s + "</link>";
 }
 
 std::string joint(const std::string& name, const std::string& type, const std::string& parent,
                   const std::string& child, const std::string& extra = "") {
-  return "<joint name='" + name + "' type='" + type + "'><parent link='" + parent + "'/><child link='" + child +
-         "'/><origin xyz='0.1 0.2 0.3' rpy='0.1 -0.2 0.3'/><axis xyz='0.2 0.3 0.9'/>" + extra + "</joint>";
+  return "<joint name='" + name + "' type='" + type + "'><parent link='" + parent +
+         "'/><child link='" + child +
+         "'/><origin xyz='0.1 0.2 0.3' rpy='0.1 -0.2 0.3'/><axis xyz='0.2 0.3 0.9'/>" + extra +
+         "</joint>";
 }
 
 const std::string kLimit = "<limit lower='-1' upper='1.5' velocity='2' effort='10'/>";
 
 /// A tree exercising every joint kind, with children listed out of alphabetical order.
 std::string mixedRobot() {
-  return "<robot name='mixed'>" + link("base") + link("z_arm", true) + link("a_arm", true) + link("slider", true) +
-         link("follower") + link("wheel") + link("flyer", true) +
-         joint("z_joint", "revolute", "base", "z_arm", kLimit) + joint("a_joint", "prismatic", "base", "a_arm", kLimit) +
+  return "<robot name='mixed'>" + link("base") + link("z_arm", true) + link("a_arm", true) +
+         link("slider", true) + link("follower") + link("wheel") + link("flyer", true) +
+         joint("z_joint", "revolute", "base", "z_arm", kLimit) +
+         joint("a_joint", "prismatic", "base", "a_arm", kLimit) +
          joint("slide", "prismatic", "z_arm", "slider", kLimit) +
-         joint("follow", "prismatic", "slider", "follower", kLimit + "<mimic joint='slide' multiplier='-0.5' offset='0.1'/>") +
+         joint("follow", "prismatic", "slider", "follower",
+               kLimit + "<mimic joint='slide' multiplier='-0.5' offset='0.1'/>") +
          joint("wheel_joint", "continuous", "a_arm", "wheel", "<limit velocity='3' effort='1'/>") +
          joint("flyer_joint", "floating", "wheel", "flyer") + "</robot>";
 }
@@ -57,10 +64,11 @@ TEST(UrdfLoader, JointsAreDepthFirstInDocumentOrder) {
   const auto desc = load(mixedRobot());
   const auto& m = desc.model;
   std::vector<std::string> names;
-  for (const auto& j : m.joints) names.push_back(j.name);
+  for (const auto& j : m.joints)
+    names.push_back(j.name);
   // z_joint is listed before a_joint in the file, so its subtree comes first (not alphabetical).
-  EXPECT_EQ(names, (std::vector<std::string>{"root", "z_joint", "slide", "follow", "a_joint", "wheel_joint",
-                                             "flyer_joint"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"root", "z_joint", "slide", "follow", "a_joint",
+                                             "wheel_joint", "flyer_joint"}));
   EXPECT_EQ(m.nq, 1 + 1 + 1 + 1 + 7);  // follow is a mimic: no slot
   EXPECT_EQ(m.nv, 1 + 1 + 1 + 1 + 6);
   const auto& follow = m.joints[m.jointIndex("follow")];
@@ -81,7 +89,8 @@ TEST(UrdfLoader, SmallRobotMatchesKdlAndFiniteDifferences) {
   const auto pos = xml.find("<joint name='flyer_joint'");
   const std::string no_flyer = xml.substr(0, pos) + "</robot>";
   std::string without_flyer_link = no_flyer;
-  without_flyer_link.replace(without_flyer_link.find(link("flyer", true)), link("flyer", true).size(), "");
+  without_flyer_link.replace(without_flyer_link.find(link("flyer", true)),
+                             link("flyer", true).size(), "");
   const auto desc = load(without_flyer_link);
   const testing::KdlOracle kdl(without_flyer_link, desc.model);
   model::Data data(desc.model);
@@ -156,8 +165,10 @@ TEST(UrdfLoader, PrimitivesArePlacedByTheirOrigin) {
 
 TEST(UrdfLoader, CylindersAndSpheresAreBoundedByTheirPoints) {
   const std::string xml =
-      "<robot name='r'><link name='a'><collision><geometry><cylinder radius='0.1' length='0.4'/></geometry></collision>"
-      "<collision><origin xyz='0 0 1'/><geometry><sphere radius='0.2'/></geometry></collision></link></robot>";
+      "<robot name='r'><link name='a'><collision><geometry><cylinder radius='0.1' "
+      "length='0.4'/></geometry></collision>"
+      "<collision><origin xyz='0 0 1'/><geometry><sphere "
+      "radius='0.2'/></geometry></collision></link></robot>";
   const auto desc = load(xml);
   ASSERT_EQ(desc.bodies.size(), 1u);
   // Every point lies outside (or on) the primitive it stands for, and the support in the
@@ -224,7 +235,8 @@ TEST(UrdfLoader, TalosWarnsAboutWhatItIgnores) {
   const auto desc = model::loadUrdf(robot->urdf, options);
   EXPECT_FALSE(desc.warnings.empty());
   bool mimic = false;
-  for (const auto& w : desc.warnings) mimic = mimic || w.find("mimic") != std::string::npos;
+  for (const auto& w : desc.warnings)
+    mimic = mimic || w.find("mimic") != std::string::npos;
   EXPECT_TRUE(mimic);
 }
 
@@ -236,7 +248,8 @@ TEST(UrdfLoader, JvrcHasTenMimicJoints) {
   options.load_geometry = false;
   const auto desc = model::loadUrdf(robot->urdf, options);
   int mimics = 0;
-  for (const auto& j : desc.model.joints) mimics += j.mimic ? 1 : 0;
+  for (const auto& j : desc.model.joints)
+    mimics += j.mimic ? 1 : 0;
   EXPECT_EQ(mimics, 10);
 }
 
@@ -248,71 +261,89 @@ void expectError(const std::function<void()>& f, const std::vector<std::string>&
     ADD_FAILURE() << "expected a ModelError";
   } catch (const ModelError& e) {
     for (const auto& frag : fragments)
-      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << "'" << e.what() << "' lacks '" << frag << "'";
+      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos)
+          << "'" << e.what() << "' lacks '" << frag << "'";
   }
 }
 
 TEST(UrdfLoaderErrors, MissingFile) {
-  expectError([] { model::loadUrdf("/nonexistent/robot.urdf", {}); }, {"/nonexistent/robot.urdf", "no such file"});
+  expectError([] { model::loadUrdf("/nonexistent/robot.urdf", {}); },
+              {"/nonexistent/robot.urdf", "no such file"});
 }
 
 TEST(UrdfLoaderErrors, MalformedXml) {
-  expectError([] { load("<robot name='r'><link name='a'></robot>"); }, {"test.urdf", "malformed XML", "line"});
+  expectError([] { load("<robot name='r'><link name='a'></robot>"); },
+              {"test.urdf", "malformed XML", "line"});
 }
 
 TEST(UrdfLoaderErrors, UrdfdomErrorsGetTheFileName) {
   // A joint naming a link that does not exist: urdfdom's own message, with our file name.
-  expectError([] { load("<robot name='r'>" + link("a") + joint("j", "revolute", "a", "ghost", kLimit) + "</robot>"); },
-              {"test.urdf", "ghost"});
+  expectError(
+      [] {
+        load("<robot name='r'>" + link("a") + joint("j", "revolute", "a", "ghost", kLimit) +
+             "</robot>");
+      },
+      {"test.urdf", "ghost"});
 }
 
 TEST(UrdfLoaderErrors, TwoParentsIsAKinematicLoop) {
-  const std::string xml = "<robot name='r'>" + link("a") + link("b") + link("c") + joint("j1", "revolute", "a", "b", kLimit) +
-                          joint("j2", "revolute", "b", "c", kLimit) + joint("j3", "revolute", "a", "c", kLimit) + "</robot>";
+  const std::string xml = "<robot name='r'>" + link("a") + link("b") + link("c") +
+                          joint("j1", "revolute", "a", "b", kLimit) +
+                          joint("j2", "revolute", "b", "c", kLimit) +
+                          joint("j3", "revolute", "a", "c", kLimit) + "</robot>";
   expectError([&] { load(xml); }, {"test.urdf", "'c'", "j2", "j3", "two parent"});
 }
 
 TEST(UrdfLoaderErrors, UnknownPackage) {
-  const std::string xml = "<robot name='r'><link name='a'><collision><geometry><mesh filename='package://nowhere_pkg/m.stl'/>"
-                          "</geometry></collision></link></robot>";
+  const std::string xml =
+      "<robot name='r'><link name='a'><collision><geometry><mesh "
+      "filename='package://nowhere_pkg/m.stl'/>"
+      "</geometry></collision></link></robot>";
   expectError([&] { load(xml); }, {"test.urdf", "link 'a'", "nowhere_pkg", "--package-path"});
 }
 
 TEST(UrdfLoaderErrors, MissingMesh) {
-  const std::string xml = "<robot name='r'><link name='a'><collision><geometry><mesh filename='no_such_mesh.stl'/>"
-                          "</geometry></collision></link></robot>";
+  const std::string xml =
+      "<robot name='r'><link name='a'><collision><geometry><mesh filename='no_such_mesh.stl'/>"
+      "</geometry></collision></link></robot>";
   expectError([&] { load(xml); }, {"test.urdf", "link 'a'", "no_such_mesh.stl"});
 }
 
 TEST(UrdfLoaderErrors, UnknownGeometry) {
-  const std::string xml = "<robot name='r'><link name='a'><collision><geometry><capsule radius='0.1' length='0.2'/>"
-                          "</geometry></collision></link></robot>";
-  expectError([&] { load(xml); }, {"test.urdf", "link 'a'", "capsule", "expected box, cylinder, sphere or mesh"});
+  const std::string xml =
+      "<robot name='r'><link name='a'><collision><geometry><capsule radius='0.1' length='0.2'/>"
+      "</geometry></collision></link></robot>";
+  expectError([&] { load(xml); },
+              {"test.urdf", "link 'a'", "capsule", "expected box, cylinder, sphere or mesh"});
 }
 
 TEST(UrdfLoaderErrors, NonPositivePrimitive) {
-  const std::string xml = "<robot name='r'><link name='a'><collision><geometry><sphere radius='-1'/>"
-                          "</geometry></collision></link></robot>";
+  const std::string xml =
+      "<robot name='r'><link name='a'><collision><geometry><sphere radius='-1'/>"
+      "</geometry></collision></link></robot>";
   expectError([&] { load(xml); }, {"test.urdf", "link 'a'", "radius"});
 }
 
 TEST(UrdfLoaderErrors, ZeroAxisOnAMovingJoint) {
-  const std::string xml = "<robot name='r'>" + link("a") + link("b") +
-                          "<joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 0'/>" + kLimit +
-                          "</joint></robot>";
+  const std::string xml =
+      "<robot name='r'>" + link("a") + link("b") +
+      "<joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 0'/>" +
+      kLimit + "</joint></robot>";
   expectError([&] { load(xml); }, {"test.urdf", "joint 'j'"});
 }
 
 TEST(UrdfLoaderErrors, WrongConfigurations) {
   const auto desc = load(mixedRobot(), true);
   const auto& m = desc.model;
-  expectError([&] { model::checkConfiguration(m, Eigen::VectorXd::Zero(3), "--q"); }, {"--q", "3 values", "nq = 18"});
+  expectError([&] { model::checkConfiguration(m, Eigen::VectorXd::Zero(3), "--q"); },
+              {"--q", "3 values", "nq = 18"});
   Eigen::VectorXd q = m.neutralConfiguration();
   q[8] = std::nan("");
   expectError([&] { model::checkConfiguration(m, q, "--q"); }, {"q[8]", "slide", "nan"});
   q = m.neutralConfiguration();
   q[6] = 0.9;
-  expectError([&] { model::checkConfiguration(m, q, "--q"); }, {"quaternion", "root_joint", "norm"});
+  expectError([&] { model::checkConfiguration(m, q, "--q"); },
+              {"quaternion", "root_joint", "norm"});
   q = m.neutralConfiguration();
   q[6] = 1.0 + 5e-7;  // within 1e-6 of unit norm: accepted
   EXPECT_NO_THROW(model::checkConfiguration(m, q, "--q"));

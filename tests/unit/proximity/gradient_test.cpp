@@ -23,8 +23,8 @@ geometry::DistanceSettings tightSettings() {
   return s;
 }
 
-double pairDistance(const proximity::ProximityModel& pm, const model::Model& m, const Eigen::VectorXd& q,
-                    const proximity::BodyPair& p) {
+double pairDistance(const proximity::ProximityModel& pm, const model::Model& m,
+                    const Eigen::VectorXd& q, const proximity::BodyPair& p) {
   model::Data d(m);
   model::forwardKinematics(m, d, q);
   const auto& A = pm.bodies()[p.a];
@@ -52,13 +52,18 @@ TEST_P(GradientOnJvrc, MatchesCentralFiniteDifferences) {
   const bool floating = GetParam();
   const std::string robot = testing::jvrcRobotSection(floating);
   if (robot.empty()) GTEST_SKIP() << "JVRC-1 not found: set CLEARANCE_SHARED to the shared/ folder";
-  const auto path = testing::writeDeployment(robot + "proximity:\n  cache: none\n  monitoring_distance: 10\n  activation_distance: 0.01\n  pairs:\n    mode: all\n", "grad");
+  const auto path =
+      testing::writeDeployment(robot +
+                                   "proximity:\n  cache: none\n  monitoring_distance: 10\n  "
+                                   "activation_distance: 0.01\n  pairs:\n    mode: all\n",
+                               "grad");
   auto setup = proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
   const model::Model& m = setup.robot.model;
   proximity::ProximitySettings settings;
   settings.monitoring_distance = 10.0;
   settings.distance = tightSettings();
-  const proximity::ProximityModel pm(setup.proximity->bodies(), setup.proximity->pairs(), m.nv, 0, settings);
+  const proximity::ProximityModel pm(setup.proximity->bodies(), setup.proximity->pairs(), m.nv, 0,
+                                     settings);
   ProximityData data(pm);
   model::Data kin(m);
   proximity::ObstacleSet none(0);
@@ -83,22 +88,27 @@ TEST_P(GradientOnJvrc, MatchesCentralFiniteDifferences) {
       }
       const double err = (r.gradient - fd).norm();
       const double allowed = kRelative * fd.norm() + kAbsoluteFloor;
-      EXPECT_LE(err, allowed) << pm.bodies()[r.body_a].link << " / " << pm.bodies()[r.body_b].link << " at config " << k;
+      EXPECT_LE(err, allowed) << pm.bodies()[r.body_a].link << " / " << pm.bodies()[r.body_b].link
+                              << " at config " << k;
       worst_ratio = std::max(worst_ratio, err / allowed);
       ++checked;
     }
   }
   EXPECT_GE(checked, 100);
-  std::cout << "[ gradient ] " << checked << " pairs checked, worst error / allowed = " << worst_ratio << "\n";
+  std::cout << "[ gradient ] " << checked
+            << " pairs checked, worst error / allowed = " << worst_ratio << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(Base, GradientOnJvrc, ::testing::Values(false, true),
-                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "floating" : "fixed"; });
+                         [](const ::testing::TestParamInfo<bool>& p) {
+                           return p.param ? "floating" : "fixed";
+                         });
 
 // Fig. 4: along a path through a face-parallel configuration, the gradient of the polyhedral
 // distance jumps (the witness point leaps from one corner to the other) while the STP-BV's moves
 // continuously: its largest jump per step shrinks with the step.
-double largestGradientJump(const geometry::ConvexShape& a, const geometry::ConvexShape& b, double step) {
+double largestGradientJump(const geometry::ConvexShape& a, const geometry::ConvexShape& b,
+                           double step) {
   // Box a turns by theta about the world z axis through (0, 0, 0); box b sits 0.3 m away along x.
   // dδ/dθ = n · (z × (p_a - 0)), the rotation column of eq. 2-3.
   geometry::DistanceCache cache;
@@ -119,7 +129,8 @@ double largestGradientJump(const geometry::ConvexShape& a, const geometry::Conve
 TEST(GradientContinuity, StpBvShrinksWithTheStepPolyhedronDoesNot) {
   const geometry::Box box(0.1, 0.2, 0.1);
   std::vector<Eigen::Vector3d> corners;
-  for (int i = 0; i < 8; ++i) corners.emplace_back(i & 1 ? 0.05 : -0.05, i & 2 ? 0.1 : -0.1, i & 4 ? 0.05 : -0.05);
+  for (int i = 0; i < 8; ++i)
+    corners.emplace_back(i & 1 ? 0.05 : -0.05, i & 2 ? 0.1 : -0.1, i & 4 ? 0.05 : -0.05);
   const auto polytope = geometry::ConvexPolytope::fromPoints(corners);
   geometry::StpBvOptions options;
   options.r = 0.005;
@@ -130,8 +141,9 @@ TEST(GradientContinuity, StpBvShrinksWithTheStepPolyhedronDoesNot) {
   const double poly_fine = largestGradientJump(polytope, box, 1e-5);
   const double stp_coarse = largestGradientJump(stpbv, stpbv, 1e-3);
   const double stp_fine = largestGradientJump(stpbv, stpbv, 1e-5);
-  std::cout << "[ continuity ] largest jump per step: polyhedral " << poly_coarse << " -> " << poly_fine
-            << ", STP-BV " << stp_coarse << " -> " << stp_fine << " (step 1e-3 -> 1e-5 rad)\n";
+  std::cout << "[ continuity ] largest jump per step: polyhedral " << poly_coarse << " -> "
+            << poly_fine << ", STP-BV " << stp_coarse << " -> " << stp_fine
+            << " (step 1e-3 -> 1e-5 rad)\n";
   // The polyhedral jump is the corner-to-corner leap (about the box half-width 0.1 m): it stays.
   EXPECT_GT(poly_fine, 0.05);
   EXPECT_GT(poly_fine, 0.5 * poly_coarse);

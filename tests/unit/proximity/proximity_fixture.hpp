@@ -21,7 +21,8 @@ inline std::string writeDeployment(const std::string& yaml, const std::string& t
 inline std::string jvrcRobotSection(bool floating) {
   const auto dir = sharedFile("models/jvrc1");
   if (!dir) return "";
-  return "robot:\n  urdf: " + *dir + "/urdf/jvrc1.urdf\n  package_paths:\n    jvrc_description: " + *dir +
+  return "robot:\n  urdf: " + *dir +
+         "/urdf/jvrc1.urdf\n  package_paths:\n    jvrc_description: " + *dir +
          "\n  floating_base: " + (floating ? "true" : "false") + "\n";
 }
 

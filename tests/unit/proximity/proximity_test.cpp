@@ -16,14 +16,18 @@ namespace {
 
 using proximity::ConfigError;
 
-std::string jvrcPaperConfig() { return testing::sourceDir() + "/config/deployments/jvrc1.yaml"; }
+std::string jvrcPaperConfig() {
+  return testing::sourceDir() + "/config/deployments/jvrc1.yaml";
+}
 
-#define REQUIRE_JVRC()                                   \
-  if (testing::jvrcRobotSection(true).empty()) GTEST_SKIP() << "JVRC-1 not found: set CLEARANCE_SHARED"
+#define REQUIRE_JVRC()                         \
+  if (testing::jvrcRobotSection(true).empty()) \
+  GTEST_SKIP() << "JVRC-1 not found: set CLEARANCE_SHARED"
 
 TEST(PairSet, PaperLikeJvrcSetIsAboutTheSizeOfThePapers) {
   REQUIRE_JVRC();
-  const auto setup = proximity::buildProximitySetup(proximity::loadDeploymentConfig(jvrcPaperConfig()));
+  const auto setup =
+      proximity::buildProximitySetup(proximity::loadDeploymentConfig(jvrcPaperConfig()));
   EXPECT_EQ(setup.proximity->bodies().size(), 35u);
   const size_t n = setup.proximity->pairs().pairs.size();
   EXPECT_GE(n, 100u);
@@ -32,10 +36,13 @@ TEST(PairSet, PaperLikeJvrcSetIsAboutTheSizeOfThePapers) {
 
 TEST(PairSet, AdjacencyCountsThroughLinksWithoutGeometry) {
   REQUIRE_JVRC();
-  const auto path = testing::writeDeployment(testing::jvrcRobotSection(true) + "proximity:\n  cache: none\n  pairs:\n    mode: all\n", "adj");
+  const auto path = testing::writeDeployment(
+      testing::jvrcRobotSection(true) + "proximity:\n  cache: none\n  pairs:\n    mode: all\n",
+      "adj");
   const auto setup = proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
   const auto& pm = *setup.proximity;
-  const int pelvis = pm.bodyIndex("PELVIS_S"), hip_r = pm.bodyIndex("R_HIP_R_S"), knee = pm.bodyIndex("R_KNEE_S");
+  const int pelvis = pm.bodyIndex("PELVIS_S"), hip_r = pm.bodyIndex("R_HIP_R_S"),
+            knee = pm.bodyIndex("R_KNEE_S");
   ASSERT_GE(pelvis, 0);
   const auto rel = proximity::bodyRelations(setup.robot.model, pm.bodies());
   const int n = static_cast<int>(pm.bodies().size());
@@ -44,28 +51,35 @@ TEST(PairSet, AdjacencyCountsThroughLinksWithoutGeometry) {
   EXPECT_EQ(rel[pelvis * n + knee], proximity::BodyRelation::Separate);
   bool found = false;
   for (const auto& e : pm.pairs().excluded)
-    if (std::minmax(e.a, e.b) == std::minmax(pelvis, hip_r)) found = e.reason.find("adjacent") != std::string::npos;
+    if (std::minmax(e.a, e.b) == std::minmax(pelvis, hip_r))
+      found = e.reason.find("adjacent") != std::string::npos;
   EXPECT_TRUE(found);
   // Every candidate is either checked or excluded with a reason.
-  EXPECT_EQ(pm.pairs().pairs.size() + pm.pairs().excluded.size(), static_cast<size_t>(n * (n - 1) / 2));
+  EXPECT_EQ(pm.pairs().pairs.size() + pm.pairs().excluded.size(),
+            static_cast<size_t>(n * (n - 1) / 2));
 }
 
 TEST(PairSet, SrdfDisablesItsPairs) {
   auto panda = testing::sharedRobot("panda");
   const auto srdf = testing::sharedFile("models/panda/robots/panda_description/srdf/panda.srdf");
   if (!panda || !srdf) GTEST_SKIP() << "Panda not found";
-  const std::string yaml = "robot:\n  urdf: " + panda->urdf + "\n  package_paths:\n    " + panda->package_name + ": " +
-                           panda->package_dir + "\nproximity:\n  cache: none\n  pairs:\n    mode: srdf\n    srdf: " + *srdf + "\n";
-  const auto setup = proximity::buildProximitySetup(proximity::loadDeploymentConfig(testing::writeDeployment(yaml, "srdf")));
+  const std::string yaml =
+      "robot:\n  urdf: " + panda->urdf + "\n  package_paths:\n    " + panda->package_name + ": " +
+      panda->package_dir +
+      "\nproximity:\n  cache: none\n  pairs:\n    mode: srdf\n    srdf: " + *srdf + "\n";
+  const auto setup = proximity::buildProximitySetup(
+      proximity::loadDeploymentConfig(testing::writeDeployment(yaml, "srdf")));
   int by_srdf = 0;
-  for (const auto& e : setup.proximity->pairs().excluded) by_srdf += e.reason.find("SRDF") != std::string::npos;
+  for (const auto& e : setup.proximity->pairs().excluded)
+    by_srdf += e.reason.find("SRDF") != std::string::npos;
   EXPECT_GT(by_srdf, 0);
   EXPECT_GT(setup.proximity->pairs().pairs.size(), 0u);
 }
 
 TEST(PairSet, AutomaticIsDeterministicAndDropsNeverClosePairs) {
-  const std::string yaml = "robot:\n  urdf: " + testing::defaultHumanoid().urdf +
-                           "\nproximity:\n  cache: none\n  pairs:\n    mode: automatic\n    samples: 200\n    seed: 3\n";
+  const std::string yaml =
+      "robot:\n  urdf: " + testing::defaultHumanoid().urdf +
+      "\nproximity:\n  cache: none\n  pairs:\n    mode: automatic\n    samples: 200\n    seed: 3\n";
   const auto path = testing::writeDeployment(yaml, "auto");
   const auto a = proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
   const auto b = proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
@@ -75,7 +89,8 @@ TEST(PairSet, AutomaticIsDeterministicAndDropsNeverClosePairs) {
     EXPECT_EQ(a.proximity->pairs().pairs[k].b, b.proximity->pairs().pairs[k].b);
   }
   int never = 0;
-  for (const auto& e : a.proximity->pairs().excluded) never += e.reason.find("never within") != std::string::npos;
+  for (const auto& e : a.proximity->pairs().excluded)
+    never += e.reason.find("never within") != std::string::npos;
   EXPECT_GT(never, 0);  // e.g. a foot and the head
 }
 
@@ -120,7 +135,8 @@ TEST(ProximityCycle, BroadPhaseBoundsAreLowerBoundsAndObstaclesMove) {
   ASSERT_GT(d1.obstacle_pair_count, 0);
   double wrist = 1.0;
   for (int k = 0; k < d1.obstacle_pair_count; ++k)
-    if (pm.bodies()[d1.obstacle_pairs[k].body_a].link == "R_WRIST_Y_S") wrist = d1.obstacle_pairs[k].distance;
+    if (pm.bodies()[d1.obstacle_pairs[k].body_a].link == "R_WRIST_Y_S")
+      wrist = d1.obstacle_pairs[k].distance;
   EXPECT_LT(wrist, 0.0);
   setup.obstacles->remove("ball");
   proximity::computeProximity(pm, m, kin, *setup.obstacles, d1);
@@ -131,27 +147,33 @@ TEST(ProximityCycle, BroadPhaseBoundsAreLowerBoundsAndObstaclesMove) {
 TEST(StpBvCache, SecondStartReadsEveryBodyBack) {
   REQUIRE_JVRC();
   const std::string cache = testing::makeTempDir("cache");
-  const auto path = testing::writeDeployment(testing::jvrcRobotSection(false) + "proximity:\n  cache: " + cache + "\n", "cache");
+  const auto path = testing::writeDeployment(
+      testing::jvrcRobotSection(false) + "proximity:\n  cache: " + cache + "\n", "cache");
   const auto config = proximity::loadDeploymentConfig(path);
   const auto first = proximity::buildProximitySetup(config);
   EXPECT_EQ(first.build_stats.built, 35);
   const auto start = std::chrono::steady_clock::now();
   const auto second = proximity::buildProximitySetup(config);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(second.build_stats.from_cache, 35);
   EXPECT_EQ(second.build_stats.built, 0);
   EXPECT_LT(seconds, 2.0);  // generous: a start-up figure, not a benchmark
-  std::cout << "[ cache ] build " << first.build_stats.seconds << " s, read back " << second.build_stats.seconds << " s\n";
+  std::cout << "[ cache ] build " << first.build_stats.seconds << " s, read back "
+            << second.build_stats.seconds << " s\n";
   // Same volumes: same support in many directions.
   geometry::SupportHint h1, h2;
   for (size_t b = 0; b < 35; ++b) {
     for (int k = 0; k < 50; ++k) {
-      const Eigen::Vector3d v = Eigen::Vector3d(std::sin(k), std::cos(3 * k), std::sin(7 * k + 1)).normalized();
-      EXPECT_EQ(first.proximity->bodies()[b].volume->support(v, h1), second.proximity->bodies()[b].volume->support(v, h2));
+      const Eigen::Vector3d v =
+          Eigen::Vector3d(std::sin(k), std::cos(3 * k), std::sin(7 * k + 1)).normalized();
+      EXPECT_EQ(first.proximity->bodies()[b].volume->support(v, h1),
+                second.proximity->bodies()[b].volume->support(v, h2));
     }
   }
   // Other radii, other key.
-  EXPECT_NE(proximity::stpbvCacheKey({{0, 0, 0}}, {0.005, 1.0}), proximity::stpbvCacheKey({{0, 0, 0}}, {0.005, 2.0}));
+  EXPECT_NE(proximity::stpbvCacheKey({{0, 0, 0}}, {0.005, 1.0}),
+            proximity::stpbvCacheKey({{0, 0, 0}}, {0.005, 2.0}));
 }
 
 void expectConfigError(const std::string& yaml, const std::vector<std::string>& fragments) {
@@ -160,26 +182,39 @@ void expectConfigError(const std::string& yaml, const std::vector<std::string>& 
     proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
     ADD_FAILURE() << "expected an error for:\n" << yaml;
   } catch (const std::invalid_argument& e) {
-    for (const auto& f : fragments) EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what() << " lacks " << f;
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what() << " lacks " << f;
   }
 }
 
 TEST(DeploymentConfig, BadInputIsRefusedByName) {
   const std::string robot = "robot:\n  urdf: " + testing::defaultHumanoid().urdf + "\n";
-  expectConfigError(robot + "proximity:\n  radii: {r: 0.005, R: 1.0}\n  colour: red\n", {"deploy.yaml:5", "proximity.colour", "unknown key"});
+  expectConfigError(robot + "proximity:\n  radii: {r: 0.005, R: 1.0}\n  colour: red\n",
+                    {"deploy.yaml:5", "proximity.colour", "unknown key"});
   expectConfigError(robot + "  floating: true\n", {"robot.floating", "unknown key"});
-  expectConfigError(robot + "proximity:\n  radii: {r: abc}\n", {"proximity.radii.r", "expected a number", "abc"});
-  expectConfigError(robot + "proximity:\n  radii: {r: 0.5, R: 0.1}\n", {"proximity.radii", "r < R"});
-  expectConfigError(robot + "proximity:\n  pairs:\n    mode: sometimes\n", {"proximity.pairs.mode", "sometimes"});
-  expectConfigError(robot + "proximity:\n  pairs:\n    mode: explicit\n    include: [[nobody, base_link]]\n",
-                    {"proximity.pairs.include", "'nobody' matches no body"});
-  expectConfigError(robot + "proximity:\n  obstacles:\n    - {name: b, shape: cone, radius: 1}\n", {"obstacles[0].shape", "cone"});
-  expectConfigError(robot + "proximity:\n  obstacles:\n    - {name: b, shape: sphere, radius: -1}\n", {"obstacles[0].radius", "positive"});
-  expectConfigError(robot + "proximity:\n  obstacles:\n    - {name: b, shape: sphere, radius: 1, frame: nolink}\n", {"nolink"});
+  expectConfigError(robot + "proximity:\n  radii: {r: abc}\n",
+                    {"proximity.radii.r", "expected a number", "abc"});
+  expectConfigError(robot + "proximity:\n  radii: {r: 0.5, R: 0.1}\n",
+                    {"proximity.radii", "r < R"});
+  expectConfigError(robot + "proximity:\n  pairs:\n    mode: sometimes\n",
+                    {"proximity.pairs.mode", "sometimes"});
+  expectConfigError(
+      robot + "proximity:\n  pairs:\n    mode: explicit\n    include: [[nobody, base_link]]\n",
+      {"proximity.pairs.include", "'nobody' matches no body"});
+  expectConfigError(robot + "proximity:\n  obstacles:\n    - {name: b, shape: cone, radius: 1}\n",
+                    {"obstacles[0].shape", "cone"});
+  expectConfigError(
+      robot + "proximity:\n  obstacles:\n    - {name: b, shape: sphere, radius: -1}\n",
+      {"obstacles[0].radius", "positive"});
+  expectConfigError(
+      robot +
+          "proximity:\n  obstacles:\n    - {name: b, shape: sphere, radius: 1, frame: nolink}\n",
+      {"nolink"});
   expectConfigError(robot + "proximity: [1, 2\n", {"deploy.yaml", "malformed YAML"});
   expectConfigError("proximity: {}\n", {"robot", "missing section"});
   expectConfigError("robot:\n  urdf: missing.urdf\n", {"missing.urdf", "no such file"});
-  expectConfigError(robot + "proximity:\n  overrides:\n    nolink: {R: 2}\n", {"proximity.overrides.nolink"});
+  expectConfigError(robot + "proximity:\n  overrides:\n    nolink: {R: 2}\n",
+                    {"proximity.overrides.nolink"});
   try {
     proximity::loadDeploymentConfig("/nonexistent/deploy.yaml");
     ADD_FAILURE();
@@ -192,11 +227,13 @@ TEST(DeploymentConfig, PathsResolveFromTheFileAndSharedVariable) {
   EXPECT_EQ(proximity::resolveConfigPath("a/b.urdf", "/base/dir"), "/base/dir/a/b.urdf");
   EXPECT_EQ(proximity::resolveConfigPath("/abs/b.urdf", "/base/dir"), "/abs/b.urdf");
   setenv("CLEARANCE_SHARED", "/some/shared", 1);
-  EXPECT_EQ(proximity::resolveConfigPath("${CLEARANCE_SHARED}/models/x", "/base"), "/some/shared/models/x");
+  EXPECT_EQ(proximity::resolveConfigPath("${CLEARANCE_SHARED}/models/x", "/base"),
+            "/some/shared/models/x");
   unsetenv("CLEARANCE_SHARED");
   EXPECT_THROW(proximity::resolveConfigPath("${CLEARANCE_NO_SUCH_VARIABLE_X}/a", "/"), ConfigError);
   // The shipped deployments load (the default humanoid needs nothing outside the repository).
-  EXPECT_NO_THROW(proximity::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/humanoid.yaml"));
+  EXPECT_NO_THROW(
+      proximity::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/humanoid.yaml"));
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ class ConvexShape {
 
   /// Support point of the core in direction `direction` (unit norm, shape frame): a point of the
   /// core maximising direction·x. Must not allocate or throw. Ties may be broken arbitrarily.
-  virtual Eigen::Vector3d coreSupport(const Eigen::Vector3d& direction, SupportHint& hint) const = 0;
+  virtual Eigen::Vector3d coreSupport(const Eigen::Vector3d& direction,
+                                      SupportHint& hint) const = 0;
 
   /// Radius (m) of the ball the core is grown by; >= 0.
   virtual double margin() const = 0;

@@ -69,10 +69,10 @@ struct Joint {
 
 struct Link {
   std::string name;
-  int parent_joint = -1;  ///< == this link's index
-  double mass = 0.0;      ///< kg
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();           ///< centre of mass, link frame (m)
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       ///< about the CoM, link axes (kg·m²)
+  int parent_joint = -1;                              ///< == this link's index
+  double mass = 0.0;                                  ///< kg
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< centre of mass, link frame (m)
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the CoM, link axes (kg·m²)
 };
 
 /// The kinematic tree. Built once (urdf_loader.hpp) and never changed, so it can be shared by

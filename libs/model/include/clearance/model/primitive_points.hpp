@@ -18,6 +18,7 @@ std::vector<Eigen::Vector3d> cylinderPoints(double radius, double length, int se
 
 /// The vertices of an icosahedron subdivided `subdivisions` times, scaled so that every face is
 /// at least `radius` from the centre.
-std::vector<Eigen::Vector3d> spherePoints(double radius, int subdivisions, const std::string& where);
+std::vector<Eigen::Vector3d> spherePoints(double radius, int subdivisions,
+                                          const std::string& where);
 
 }  // namespace clearance::model

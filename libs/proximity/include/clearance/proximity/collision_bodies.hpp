@@ -16,8 +16,8 @@ namespace clearance::proximity {
 
 struct CollisionBody {
   std::string link;
-  int link_index = -1;        ///< in the kinematic model
-  Radii radii;                ///< as used (R may have been enlarged for a large body)
+  int link_index = -1;  ///< in the kinematic model
+  Radii radii;          ///< as used (R may have been enlarged for a large body)
   std::shared_ptr<const geometry::StpBv> volume;  ///< in the link frame
   geometry::BoundingSphere bound;                 ///< link frame, margin included
   bool from_cache = false;

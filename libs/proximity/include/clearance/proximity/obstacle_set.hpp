@@ -20,15 +20,17 @@ struct Obstacle {
   std::string name;
   std::shared_ptr<const geometry::ConvexShape> shape;
   int link = -1;  ///< the link it is attached to; -1 for the world
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< shape frame in the world or link frame
-  double activation_distance = 0.1;                        ///< m
+  Eigen::Isometry3d pose =
+      Eigen::Isometry3d::Identity();  ///< shape frame in the world or link frame
+  double activation_distance = 0.1;   ///< m
 };
 
 /// The shape an obstacle description names (sphere, box, capsule, convex). Throws ConfigError.
 std::shared_ptr<const geometry::ConvexShape> makeObstacleShape(const ObstacleConfig& config);
 
 /// An obstacle from its description; `frame` is resolved against the model's links.
-Obstacle makeObstacle(const ObstacleConfig& config, const model::Model& model, double default_activation);
+Obstacle makeObstacle(const ObstacleConfig& config, const model::Model& model,
+                      double default_activation);
 
 class ObstacleSet {
  public:

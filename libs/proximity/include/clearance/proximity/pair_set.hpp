@@ -32,12 +32,13 @@ struct PairSet {
 /// How two bodies are joined in the tree.
 enum class BodyRelation {
   SameRigidBody,  ///< only fixed joints between them
-  Adjacent,       ///< one moving joint between them, counting through links without geometry (MoveIt)
+  Adjacent,  ///< one moving joint between them, counting through links without geometry (MoveIt)
   Separate,
 };
 
 /// The relation of every pair of bodies: relations[a * n + b].
-std::vector<BodyRelation> bodyRelations(const model::Model& model, const std::vector<CollisionBody>& bodies);
+std::vector<BodyRelation> bodyRelations(const model::Model& model,
+                                        const std::vector<CollisionBody>& bodies);
 
 /// Builds the pair set of `config.pairs` (explicit list, SRDF, all, or automatic by sampling;
 /// seeded and deterministic). Throws ConfigError for a pattern or group that names no body, or

@@ -48,16 +48,16 @@ class ProximityModel {
 };
 
 struct PairResult {
-  int body_a = -1;     ///< index into ProximityModel::bodies()
-  int body_b = -1;     ///< -1 for a body-obstacle pair
-  int obstacle = -1;   ///< obstacle slot, or -1 for a body-body pair
-  double distance = 0.0;             ///< signed (m); a lower bound when !exact
-  double activation_distance = 0.0;  ///< m
+  int body_a = -1;                                    ///< index into ProximityModel::bodies()
+  int body_b = -1;                                    ///< -1 for a body-obstacle pair
+  int obstacle = -1;                                  ///< obstacle slot, or -1 for a body-body pair
+  double distance = 0.0;                              ///< signed (m); a lower bound when !exact
+  double activation_distance = 0.0;                   ///< m
   Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  ///< world, on a's surface
   Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  ///< world, on b's (or the obstacle's)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< world, unit, b toward a
-  Eigen::VectorXd gradient;  ///< dδ/dq over v (nv); zero when !exact
-  bool exact = false;        ///< false: culled by the broad phase
+  Eigen::VectorXd gradient;                           ///< dδ/dq over v (nv); zero when !exact
+  bool exact = false;                                 ///< false: culled by the broad phase
   geometry::DistanceStatus status = geometry::DistanceStatus::Separated;
 };
 
@@ -84,6 +84,7 @@ struct ProximityData {
 /// The cycle: reads the body poses from `kinematics` (after forwardKinematics), runs the broad
 /// phase and GJK on every pair and obstacle pair, and fills the gradients.
 void computeProximity(const ProximityModel& model, const model::Model& robot,
-                      const model::Data& kinematics, const ObstacleSet& obstacles, ProximityData& data);
+                      const model::Data& kinematics, const ObstacleSet& obstacles,
+                      ProximityData& data);
 
 }  // namespace clearance::proximity
