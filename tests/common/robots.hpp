@@ -49,6 +49,12 @@ inline std::optional<TestRobot> sharedRobot(const std::string& name) {
   return std::nullopt;
 }
 
+/// "humanoid" (the default robot, always there) or a shared robot by name.
+inline std::optional<TestRobot> testRobot(const std::string& name) {
+  if (name == "humanoid") return defaultHumanoid();
+  return sharedRobot(name);
+}
+
 inline std::vector<std::string> sharedRobotNames() {
   return {"jvrc1", "talos", "panda", "ur5"};
 }

@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 namespace clearance::testing {
 namespace fs = std::filesystem;
@@ -26,6 +28,13 @@ std::optional<std::string> sharedFile(const std::string& relative) {
   fs::path p = fs::path(*dir) / relative;
   if (!fs::exists(p)) return std::nullopt;
   return p.string();
+}
+
+std::string readTextFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 std::string sourceDir() {

@@ -13,6 +13,9 @@ std::optional<std::string> sharedDir();
 /// The path of a file under the shared folder, or nullopt when the folder or file is absent.
 std::optional<std::string> sharedFile(const std::string& relative);
 
+/// The whole content of a text file ("" when it cannot be read).
+std::string readTextFile(const std::string& path);
+
 /// The source tree (for config/ files shipped in the repository).
 std::string sourceDir();
 

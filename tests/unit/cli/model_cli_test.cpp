@@ -36,10 +36,7 @@ constexpr int kConfigurations = 5;
 constexpr double kKdlTolerance = 1e-9;
 
 std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return testing::readTextFile(path);
 }
 
 void writeFile(const std::string& path, const std::string& text) {
@@ -130,13 +127,12 @@ const char* kSmallUrdf = R"(<?xml version="1.0"?>
 )";
 
 std::optional<testing::TestRobot> robotByName(const std::string& name) {
-  if (name == "humanoid") return testing::defaultHumanoid();
   if (name == "small") {
     static const std::string dir = testing::makeTempDir("cli-small");
     writeFile(dir + "/small.urdf", kSmallUrdf);
     return testing::TestRobot{"small", dir + "/small.urdf", "", ""};
   }
-  return testing::sharedRobot(name);
+  return testing::testRobot(name);
 }
 
 std::string robotOptions(const testing::TestRobot& robot, bool floating) {

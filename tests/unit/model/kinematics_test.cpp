@@ -26,10 +26,7 @@ constexpr double kFdStep = 1e-6;
 constexpr double kFdTolerance = 1e-7;
 
 std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return testing::readTextFile(path);
 }
 
 model::RobotDescription loadRobot(const testing::TestRobot& robot, bool floating) {
@@ -41,8 +38,7 @@ model::RobotDescription loadRobot(const testing::TestRobot& robot, bool floating
 }
 
 std::optional<testing::TestRobot> robotByName(const std::string& name) {
-  if (name == "humanoid") return testing::defaultHumanoid();
-  return testing::sharedRobot(name);
+  return testing::testRobot(name);
 }
 
 /// World-aligned angular displacement taking R0 to R1 (log of R1 R0^T).
