@@ -8,6 +8,7 @@ runtime=(
   build-essential cmake pkg-config python3
   libeigen3-dev liburdfdom-dev libtinyxml2-dev libassimp-dev libyaml-cpp-dev libqhull-dev
   nlohmann-json3-dev
+  zlib1g-dev  # assimp's CMake config links /usr/lib/.../libz.so but libassimp-dev does not depend on it
 )
 # Tests, benchmarks and their oracles (KDL for kinematics, FCL for convex distances).
 testing=(
