@@ -141,14 +141,14 @@ SubSimplex closestOnTetrahedron(const Vector3d* w) {
   return best;
 }
 
-/// The point of `in`'s convex hull closest to the origin: writes the smallest sub-simplex holding
-/// it to `out` (with barycentric coordinates) and returns the point.
-Vector3d reduceSimplex(const Simplex& in, Simplex& out) {
+/// The point of the convex hull of the simplex's first `size` vertices closest to the origin:
+/// returns it and writes the smallest sub-simplex holding it to `sub`. The simplex is untouched,
+/// so that a step which makes no progress can keep the previous one.
+Vector3d closestSubSimplex(const Simplex& simplex, int size, SubSimplex& sub) {
   std::array<Vector3d, 4> w;
-  for (int i = 0; i < in.size; ++i)
-    w[i] = in.vertex[i].w;
-  SubSimplex sub;
-  switch (in.size) {
+  for (int i = 0; i < size; ++i)
+    w[i] = simplex.vertex[i].w;
+  switch (size) {
     case 1:
       sub = vertexOnly(w.data(), 0);
       break;
@@ -162,111 +162,128 @@ Vector3d reduceSimplex(const Simplex& in, Simplex& out) {
       sub = closestOnTetrahedron(w.data());
       break;
   }
-  out.size = sub.count;
   Vector3d closest = Vector3d::Zero();
-  for (int i = 0; i < sub.count; ++i) {
-    out.vertex[i] = in.vertex[sub.index[i]];
-    out.lambda[i] = sub.lambda[i];
+  for (int i = 0; i < sub.count; ++i)
     closest += sub.lambda[i] * w[sub.index[i]];
-  }
   return closest;
+}
+
+/// Shrinks the simplex to `sub` in place. Valid because every sub-simplex lists its indices in
+/// increasing order, so vertex index[i] >= i is read before slot index[i] can be overwritten.
+void keepSubSimplex(const SubSimplex& sub, Simplex& simplex) {
+  for (int i = 0; i < sub.count; ++i) {
+    if (sub.index[i] != i) simplex.vertex[i] = simplex.vertex[sub.index[i]];
+    simplex.lambda[i] = sub.lambda[i];
+  }
+  simplex.size = sub.count;
 }
 
 }  // namespace
 
+// Plain GJK search directions (along -v) on purpose. Measured on the JVRC-1 STP-BV pair of the
+// proximity benchmark (R_WRIST_Y_S / WAIST_R_S, r = 5 mm, R = 1 m), default tolerances, mean GJK
+// iterations per query: warm 200 Hz trajectory plain 3.76, Nesterov momentum (Montaut et al.,
+// RSS 2022, with the plain-step certificate and fall-back safeguards) 4.13 unnormalised and 7.15
+// normalised, a sphere-fit curvature extrapolation 3.98; cold random poses plain 7.82, Nesterov
+// 7.28, extrapolation 7.18. The warm start already leaves only the linear tail on curved patches,
+// where the extra steps cost more than they save.
 GjkOutcome runGjk(CoreDifference& difference, const DistanceCache& cache,
                   const Vector3d& initial_normal, double margin_sum,
                   const DistanceSettings& settings) {
-  // Two simplex buffers: a step that makes no progress falls back to the previous one.
-  std::array<Simplex, 2> buffers;
-  int current = 0;
+  // The simplex lives in the outcome: it is reduced in place and never copied.
   GjkOutcome outcome;
-  Simplex* simplex = &buffers[current];
-  Vector3d v;
+  Simplex& simplex = outcome.simplex;
+  simplex.size = 0;
+  Vector3d& v = outcome.closest;
   int iterations = 0;
   const double touching_squared = settings.touching_tolerance * settings.touching_tolerance;
 
   if (cache.valid && cache.simplex_size > 0 && cache.simplex_size <= 4) {
     // Last query's simplex at the new poses: still points of A - B, usually still the closest
     // features. It costs no support query.
-    Simplex placed;
-    placed.size = cache.simplex_size;
-    for (int i = 0; i < placed.size; ++i)
-      difference.place(cache.simplex_a[i], cache.simplex_b[i], placed.vertex[i]);
-    v = reduceSimplex(placed, *simplex);
+    const int size = cache.simplex_size;
+    for (int i = 0; i < size; ++i)
+      difference.place(cache.simplex_a[i], cache.simplex_b[i], simplex.vertex[i]);
+    SubSimplex sub;
+    v = closestSubSimplex(simplex, size, sub);
+    keepSubSimplex(sub, simplex);
     if (!v.allFinite()) {
-      simplex->size = 0;
-    } else if (simplex->size == 4) {
+      simplex.size = 0;
+    } else if (simplex.size == 4) {
       outcome.kind = GjkOutcome::Kind::Overlap;
-      outcome.simplex = *simplex;
-      outcome.closest = v;
       return outcome;
     }
   }
-  if (simplex->size == 0) {
+  if (simplex.size == 0) {
     // The closest point v of A - B points from b toward a: the first search goes along -normal.
-    simplex->size = 1;
-    simplex->lambda[0] = 1.0;
-    difference.support(-initial_normal, simplex->vertex[0]);
-    v = simplex->vertex[0].w;
+    simplex.size = 1;
+    simplex.lambda[0] = 1.0;
+    difference.support(-initial_normal, simplex.vertex[0]);
+    v = simplex.vertex[0].w;
     iterations = 1;
   }
 
-  auto finish = [&](GjkOutcome::Kind kind) {
-    outcome.kind = kind;
-    outcome.simplex = *simplex;
-    outcome.closest = v;
-    outcome.iterations = iterations;
-    return outcome;
-  };
-
+  // Every exit breaks out of the loop, so that the one `return outcome` below is elided (NRVO)
+  // rather than copying the simplex.
+  GjkOutcome::Kind kind = GjkOutcome::Kind::Separated;
   while (true) {
     const double v_squared = v.squaredNorm();
-    if (v_squared <= touching_squared) return finish(GjkOutcome::Kind::Overlap);
-    if (iterations >= settings.max_iterations) return finish(GjkOutcome::Kind::IterationCap);
+    if (v_squared <= touching_squared) {
+      kind = GjkOutcome::Kind::Overlap;
+      break;
+    }
+    if (iterations >= settings.max_iterations) {
+      kind = GjkOutcome::Kind::IterationCap;
+      break;
+    }
     const double v_norm = std::sqrt(v_squared);
-    SupportVertex w;
-    difference.support(-v / v_norm, w);
+    const Vector3d search = v / v_norm;
+    SupportVertex& w = simplex.vertex[simplex.size];  // the free slot; kept only if it helps
+    difference.support(-search, w);
     ++iterations;
-    const double v_dot_w = v.dot(w.w);
-
-    // v·w/|v| is a lower bound of the core distance (every point x of A - B has v·x >= v·w).
-    if (v_dot_w > v_norm * (settings.early_exit_distance + margin_sum)) {
-      outcome.lower_bound = v_dot_w / v_norm;
-      return finish(GjkOutcome::Kind::EarlyExit);
+    // search·w is a lower bound of the core distance (every point x of A - B has
+    // search·x >= search·w).
+    const double lower_bound = search.dot(w.w);
+    if (lower_bound > settings.early_exit_distance + margin_sum) {
+      outcome.lower_bound = lower_bound;
+      kind = GjkOutcome::Kind::EarlyExit;
+      break;
     }
     // Duality gap |v| - v·w/|v|, multiplied by |v| to save a division.
+    const double v_dot_w = v.dot(w.w);
     const double gap_times_norm = v_squared - v_dot_w;
-    if (gap_times_norm <=
-        std::max(settings.absolute_tolerance * v_norm, settings.relative_tolerance * v_squared))
-      return finish(GjkOutcome::Kind::Separated);
+    const bool converged = gap_times_norm <= std::max(settings.absolute_tolerance * v_norm,
+                                                      settings.relative_tolerance * v_squared);
     // A support point already in the simplex cannot improve it (exact for polytopes, whose
     // supports are vertices): v is as close as it gets.
     bool repeated = false;
-    for (int i = 0; i < simplex->size; ++i)
-      repeated = repeated || (simplex->vertex[i].w == w.w);
-    if (repeated) return finish(GjkOutcome::Kind::Separated);
+    for (int i = 0; i < simplex.size; ++i)
+      repeated = repeated || (simplex.vertex[i].w == w.w);
+    if (converged || repeated) {
+      kind = GjkOutcome::Kind::Separated;
+      break;
+    }
 
-    simplex->vertex[simplex->size] = w;
-    ++simplex->size;
-    Simplex* next = &buffers[1 - current];
-    const Vector3d v_next = reduceSimplex(*simplex, *next);
-    --simplex->size;  // keep the previous simplex intact in case of a stall
-    if (next->size == 4) {
-      current = 1 - current;
-      simplex = next;
+    SubSimplex sub;
+    const Vector3d v_next = closestSubSimplex(simplex, simplex.size + 1, sub);
+    if (sub.count == 4) {
+      keepSubSimplex(sub, simplex);
       v = v_next;
-      return finish(GjkOutcome::Kind::Overlap);  // the origin is inside the tetrahedron
+      kind = GjkOutcome::Kind::Overlap;  // the origin is inside the tetrahedron
+      break;
     }
     if (!(v_next.squaredNorm() < v_squared)) {
       // No progress: rounding has taken over. A non-positive lower bound means the origin is
       // (numerically) in A - B.
-      return finish(v_dot_w <= 0.0 ? GjkOutcome::Kind::Overlap : GjkOutcome::Kind::Separated);
+      kind = v_dot_w <= 0.0 ? GjkOutcome::Kind::Overlap : GjkOutcome::Kind::Separated;
+      break;
     }
-    current = 1 - current;
-    simplex = next;
+    keepSubSimplex(sub, simplex);
     v = v_next;
   }
+  outcome.kind = kind;
+  outcome.iterations = iterations;
+  return outcome;
 }
 
 void witnessPoints(const Simplex& simplex, Vector3d& point_a, Vector3d& point_b) {
@@ -308,7 +325,11 @@ DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& po
   using Eigen::Matrix3d;
   using Eigen::Vector3d;
   DistanceResult result;
-  if (!pose_a.matrix().allFinite() || !pose_b.matrix().allFinite()) {
+  // Only the affine 3x4 parts are used. x - x is 0 for finite x and NaN for NaN and ±inf, so one
+  // vectorised sum over both poses tells whether every entry is finite.
+  const double finite_probe =
+      (pose_a.affine() - pose_a.affine()).sum() + (pose_b.affine() - pose_b.affine()).sum();
+  if (!(finite_probe == 0.0)) {
     result.status = DistanceStatus::InvalidInput;
     cache.valid = false;
     return result;
