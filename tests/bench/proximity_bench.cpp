@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <iterator>
 #include <random>
 
 #include "clearance/geometry/convex_hull.hpp"
@@ -43,37 +44,50 @@ std::shared_ptr<fcl::CollisionGeometryd> fclConvex(const geometry::ConvexHull& h
   return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
 }
 
-/// Two JVRC-1 bodies (the right wrist and the chest link), STP-BVs with r = 5 mm, R = 1 m and
-/// FCL convexes of the same hulls.
-const PairFixture& pairFixture() {
-  static PairFixture f = [] {
-    PairFixture p;
-    const auto a = testing::sharedFile("models/jvrc1/convex/jvrc1/R_WRIST_Y_S-ch.txt");
-    const auto b = testing::sharedFile("models/jvrc1/convex/jvrc1/WAIST_R_S-ch.txt");
-    if (!a || !b) return p;
-    geometry::StpBvOptions options;
-    options.r = 0.005;
-    options.R = 1.0;
-    const auto pa = geometry::readPolyhedronPoints(*a);
-    const auto pb = geometry::readPolyhedronPoints(*b);
-    p.stp_a = std::make_shared<geometry::StpBv>(geometry::buildStpBv(pa, options));
-    p.stp_b = std::make_shared<geometry::StpBv>(geometry::buildStpBv(pb, options));
-    p.fcl_a = fclConvex(geometry::computeConvexHull(pa));
-    p.fcl_b = fclConvex(geometry::computeConvexHull(pb));
-    p.ok = true;
-    return p;
-  }();
-  return f;
+/// The pairs measured: the paper's distance-control pair (head and right gripper, Fig. 3-4),
+/// the right hand against the chest, and the left forearm against the left thigh (Fig. 6).
+/// STP-BVs with r = 5 mm, R = 1 m and FCL convexes of the same hulls.
+struct PairSpec {
+  const char* a;
+  const char* b;
+  double offset;  ///< centre distance keeping the pair apart along the whole path (m)
+};
+constexpr PairSpec kPairs[] = {{"NECK_P_S", "R_WRIST_Y_S", 0.35},
+                               {"R_WRIST_Y_S", "WAIST_R_S", 0.60},
+                               {"L_ELBOW_P_S", "L_HIP_Y_S", 0.45}};
+
+const PairFixture& pairFixture(int index) {
+  static PairFixture fixtures[std::size(kPairs)];
+  static bool built[std::size(kPairs)] = {};
+  PairFixture& p = fixtures[index];
+  if (built[index]) return p;
+  built[index] = true;
+  const auto a =
+      testing::sharedFile(std::string("models/jvrc1/convex/jvrc1/") + kPairs[index].a + "-ch.txt");
+  const auto b =
+      testing::sharedFile(std::string("models/jvrc1/convex/jvrc1/") + kPairs[index].b + "-ch.txt");
+  if (!a || !b) return p;
+  geometry::StpBvOptions options;
+  options.r = 0.005;
+  options.R = 1.0;
+  const auto pa = geometry::readPolyhedronPoints(*a);
+  const auto pb = geometry::readPolyhedronPoints(*b);
+  p.stp_a = std::make_shared<geometry::StpBv>(geometry::buildStpBv(pa, options));
+  p.stp_b = std::make_shared<geometry::StpBv>(geometry::buildStpBv(pb, options));
+  p.fcl_a = fclConvex(geometry::computeConvexHull(pa));
+  p.fcl_b = fclConvex(geometry::computeConvexHull(pb));
+  p.ok = true;
+  return p;
 }
 
 /// Relative poses of b in a's frame along a smooth path: per step at most ~5 mm and ~0.015 rad,
 /// always separated (the chest link is 40 cm tall: its centre stays 55-65 cm away).
-std::vector<Eigen::Isometry3d> trajectory(int n) {
+std::vector<Eigen::Isometry3d> trajectory(int n, double offset) {
   std::vector<Eigen::Isometry3d> out;
   for (int k = 0; k < n; ++k) {
     const double t = k * 0.005;  // 200 Hz
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translation() = Eigen::Vector3d(0.60 + 0.05 * std::sin(2.0 * t), 0.1 * std::sin(3.1 * t),
+    T.translation() = Eigen::Vector3d(offset + 0.05 * std::sin(2.0 * t), 0.1 * std::sin(3.1 * t),
                                       0.08 * std::cos(2.3 * t));
     T.linear() = (Eigen::AngleAxisd(1.5 * std::sin(1.3 * t), Eigen::Vector3d::UnitZ()) *
                   Eigen::AngleAxisd(1.2 * std::cos(1.7 * t), Eigen::Vector3d::UnitX()))
@@ -83,14 +97,14 @@ std::vector<Eigen::Isometry3d> trajectory(int n) {
   return out;
 }
 
-std::vector<Eigen::Isometry3d> randomPoses(int n) {
+std::vector<Eigen::Isometry3d> randomPoses(int n, double offset) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<Eigen::Isometry3d> out;
   for (int k = 0; k < n; ++k) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     Eigen::Vector3d dir(u(rng), u(rng), u(rng));
-    T.translation() = (0.65 + 0.1 * u(rng)) * dir.normalized();
+    T.translation() = (offset + 0.05 + 0.1 * u(rng)) * dir.normalized();
     T.linear() = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())
                      .toRotationMatrix();
     out.push_back(T);
@@ -125,7 +139,8 @@ class QueryTimes {
 
 void runOurs(benchmark::State& state, const std::vector<Eigen::Isometry3d>& poses, bool warm,
              const geometry::DistanceSettings& settings = {}) {
-  const auto& f = pairFixture();
+  const auto& f = pairFixture(static_cast<int>(state.range(0)));
+  state.SetLabel(std::string(kPairs[state.range(0)].a) + "/" + kPairs[state.range(0)].b);
   if (!f.ok) {
     state.SkipWithError("JVRC-1 hulls not found: set CLEARANCE_SHARED");
     return;
@@ -147,7 +162,8 @@ void runOurs(benchmark::State& state, const std::vector<Eigen::Isometry3d>& pose
 }
 
 void runFcl(benchmark::State& state, const std::vector<Eigen::Isometry3d>& poses) {
-  const auto& f = pairFixture();
+  const auto& f = pairFixture(static_cast<int>(state.range(0)));
+  state.SetLabel(std::string(kPairs[state.range(0)].a) + "/" + kPairs[state.range(0)].b);
   if (!f.ok) {
     state.SkipWithError("JVRC-1 hulls not found: set CLEARANCE_SHARED");
     return;
@@ -180,26 +196,29 @@ geometry::DistanceSettings fclLikeTolerance() {
   return s;
 }
 
+double offsetOf(const benchmark::State& s) {
+  return kPairs[s.range(0)].offset;
+}
 void BM_PairTrajectory_Ours(benchmark::State& s) {
-  runOurs(s, trajectory(4000), true);
+  runOurs(s, trajectory(4000, offsetOf(s)), true);
 }
 void BM_PairTrajectory_OursAtFclTolerance(benchmark::State& s) {
-  runOurs(s, trajectory(4000), true, fclLikeTolerance());
+  runOurs(s, trajectory(4000, offsetOf(s)), true, fclLikeTolerance());
 }
 void BM_PairTrajectory_Fcl(benchmark::State& s) {
-  runFcl(s, trajectory(4000));
+  runFcl(s, trajectory(4000, offsetOf(s)));
 }
 void BM_PairRandom_Ours(benchmark::State& s) {
-  runOurs(s, randomPoses(4000), false);
+  runOurs(s, randomPoses(4000, offsetOf(s)), false);
 }
 void BM_PairRandom_Fcl(benchmark::State& s) {
-  runFcl(s, randomPoses(4000));
+  runFcl(s, randomPoses(4000, offsetOf(s)));
 }
-BENCHMARK(BM_PairTrajectory_Ours);
-BENCHMARK(BM_PairTrajectory_OursAtFclTolerance);
-BENCHMARK(BM_PairTrajectory_Fcl);
-BENCHMARK(BM_PairRandom_Ours);
-BENCHMARK(BM_PairRandom_Fcl);
+BENCHMARK(BM_PairTrajectory_Ours)->DenseRange(0, 2);
+BENCHMARK(BM_PairTrajectory_OursAtFclTolerance)->DenseRange(0, 2);
+BENCHMARK(BM_PairTrajectory_Fcl)->DenseRange(0, 2);
+BENCHMARK(BM_PairRandom_Ours)->DenseRange(0, 2);
+BENCHMARK(BM_PairRandom_Fcl)->DenseRange(0, 2);
 
 /// A joint path within the limits, at most 1 rad/s per joint, sampled at 200 Hz.
 std::vector<Eigen::VectorXd> jointPath(const model::Model& m, int n) {
