@@ -64,3 +64,30 @@ TEST(StpBvReference, AllJvrc1BodiesMatchTheReferenceSupport) {
   }
   std::printf("worst support difference over the 35 bodies: %.3g m\n", worst_overall);
 }
+
+// The volume bounds of the issue on the real bodies: in 10^4 directions,
+// h_hull + r <= h_stpbv <= h_hull + r + (largest sagitta of its big spheres).
+TEST(StpBvReference, Jvrc1VolumesLieBetweenTheGrownHullAndItsSagittaBound) {
+  CLEARANCE_REQUIRE_SHARED(hull_dir, "models/jvrc1/convex/jvrc1");
+  CLEARANCE_REQUIRE_SHARED(reference_dir, "data/sch-reference/jvrc1");
+  const auto directions = ct::fibonacciDirections(10000);
+  constexpr double kRounding = 1e-12;  // m
+  for (const std::string& body : jvrcBodies(reference_dir)) {
+    SCOPED_TRACE(body);
+    const auto points = cg::readPolyhedronPoints(hull_dir + "/" + body + "-ch.txt");
+    const cg::StpBv stpbv = cg::buildStpBv(points, cg::StpBvOptions{0.005, 1.0, false});
+    const double sagitta = stpbv.largestSagitta();
+    double tightest_gap = 1e9;  // smallest margin left below the upper bound (m)
+    cg::SupportHint hint;
+    for (const auto& v : directions) {
+      double h_hull = -1e9;
+      for (const auto& p : points)
+        h_hull = std::max(h_hull, p.dot(v));
+      const double h = stpbv.support(v, hint).dot(v);
+      EXPECT_GE(h, h_hull + stpbv.smallRadius() - kRounding);
+      EXPECT_LE(h, h_hull + stpbv.smallRadius() + sagitta + kRounding);
+      tightest_gap = std::min(tightest_gap, h_hull + stpbv.smallRadius() + sagitta - h);
+    }
+    EXPECT_GE(tightest_gap, -kRounding);
+  }
+}
