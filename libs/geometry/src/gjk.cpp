@@ -353,13 +353,64 @@ DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& po
     if (centre_distance > 0.0) initial_normal = -translation_ab / centre_distance;
   }
 
+  int curvature_steps_tried = 0;  // counted in the result's iterations when GJK takes over
+  if (cache.valid && settings.curvature_steps > 0) {
+    // Curvature steps (DistanceSettings::curvature_steps): certified by the same duality-gap
+    // rule as GJK, else GJK below takes over from the same cache.
+    Vector3d n = initial_normal;  // frame a, from b toward a
+    for (int step = 0; step < settings.curvature_steps; ++step) {
+      ++curvature_steps_tried;
+      Vector3d pa, ca, pb_local, cb_local;
+      if (!a.coreSupportAndCentre(-n, cache.hint_a, pa, ca)) break;
+      if (!b.coreSupportAndCentre(rotation_ab.transpose() * n, cache.hint_b, pb_local, cb_local))
+        break;
+      const Vector3d pb = rotation_ab * pb_local + translation_ab;
+      const Vector3d separation = pa - pb;
+      // n·(x - y) over x in A, y in B is smallest at (pa, pb): a lower bound of the core distance;
+      // |pa - pb| is an upper bound.
+      const double lower = n.dot(separation);
+      if (!(lower > settings.touching_tolerance)) break;  // touching or overlapping: GJK/EPA
+      const double upper = separation.norm();
+      if (lower > settings.early_exit_distance + margin_a + margin_b) {
+        result.distance = lower - margin_a - margin_b;
+        result.normal = rotation_a * n;
+        result.point_a = pose_a * (pa - margin_a * n);
+        result.point_b = pose_a * (pb + margin_b * n);
+        result.iterations = step + 1;
+        result.status = DistanceStatus::EarlyExit;
+        return result;  // the cache keeps its last certified state
+      }
+      if (upper - lower <=
+          std::max(settings.absolute_tolerance, settings.relative_tolerance * upper)) {
+        const Vector3d normal = separation / upper;
+        result.distance = upper - margin_a - margin_b;
+        result.point_a = pose_a * (pa - margin_a * normal);
+        result.point_b = pose_a * (pb + margin_b * normal);
+        result.normal = rotation_a * normal;
+        result.iterations = step + 1;
+        result.status =
+            upper > margin_a + margin_b ? DistanceStatus::Separated : DistanceStatus::Overlapping;
+        cache.last_direction = normal;
+        cache.simplex_size = 1;
+        cache.simplex_a[0] = pa;
+        cache.simplex_b[0] = pb_local;
+        return result;
+      }
+      const Vector3d cb = rotation_ab * cb_local + translation_ab;
+      const Vector3d centres = ca - cb;
+      const double centres_norm = centres.norm();
+      if (!(centres_norm > 0.0)) break;
+      n = centres / centres_norm;
+    }
+  }
+
   const detail::GjkOutcome gjk =
       detail::runGjk(difference, cache, initial_normal, margin_a + margin_b, settings);
 
   double core_distance = 0.0;
   Vector3d normal = initial_normal;  // frame a, from b toward a
   Vector3d core_point_a, core_point_b;
-  int iterations = gjk.iterations;
+  int iterations = gjk.iterations + curvature_steps_tried;
   DistanceStatus status = DistanceStatus::Separated;
   const detail::Simplex* final_simplex = &gjk.simplex;
   detail::EpaOutcome epa;

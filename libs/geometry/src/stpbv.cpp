@@ -411,6 +411,31 @@ Eigen::Vector3d StpBv::coreSupport(const Eigen::Vector3d& direction, SupportHint
   return patchSupport(patches_[static_cast<std::size_t>(id)], direction);
 }
 
+bool StpBv::coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
+                                 Eigen::Vector3d& support, Eigen::Vector3d& centre) const {
+  const int id = locatePatch(direction, hint.feature, nullptr);
+  hint.feature = id;
+  const Patch& patch = patches_[static_cast<std::size_t>(id)];
+  switch (patch.kind) {
+    case Kind::kSmallSphere:
+      centre = patch.center;
+      support = centre;
+      return true;
+    case Kind::kBigSphere:
+      centre = patch.center;
+      break;
+    case Kind::kTorus: {
+      const Eigen::Vector3d w = patch.axis * patch.axis.dot(direction) - direction;
+      const double w_norm = w.norm();
+      centre = patch.center;
+      if (w_norm > 0.0) centre += (patch.circle_radius / w_norm) * w;
+      break;
+    }
+  }
+  support = centre + patch.core_radius * direction;
+  return true;
+}
+
 Eigen::Vector3d StpBv::coreSupportBruteForce(const Eigen::Vector3d& direction, int* patch) const {
   const int id = bruteForcePatch(direction);
   if (patch != nullptr) *patch = id;

@@ -1,8 +1,14 @@
 # Distance tests: shapes, GJK/EPA, against FCL (test-only oracle, libccd GJK) on separated cases.
-find_package(fcl QUIET)
+# FCL is a test-only oracle that deploy/install-deps.sh installs: required, so that its tests
+# are never dropped silently.
+find_package(fcl REQUIRED)
 
 clearance_add_gtest(test_distance
   SOURCES test_shapes.cpp test_distance_analytic.cpp test_distance_penetration.cpp
+  LIBS clearance_geometry)
+
+clearance_add_gtest(test_distance_curvature
+  SOURCES test_distance_curvature.cpp
   LIBS clearance_geometry)
 
 clearance_add_gtest(test_distance_alloc
@@ -15,11 +21,7 @@ clearance_add_gtest(test_distance_cli
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_distance_cli clearance)
 
-if(fcl_FOUND)
-  clearance_add_gtest(test_distance_fcl
-    SOURCES test_distance_fcl.cpp test_distance_robustness.cpp test_distance_stpbv.cpp
-    LIBS clearance_geometry fcl)
-  clearance_system_includes(test_distance_fcl fcl)
-else()
-  message(STATUS "FCL not found: the FCL oracle tests of the distance are not built")
-endif()
+clearance_add_gtest(test_distance_fcl
+  SOURCES test_distance_fcl.cpp test_distance_robustness.cpp test_distance_stpbv.cpp
+  LIBS clearance_geometry fcl)
+clearance_system_includes(test_distance_fcl fcl)

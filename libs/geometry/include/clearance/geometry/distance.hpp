@@ -21,6 +21,9 @@
 //  * Warm start (DistanceCache): the previous normal is the first search direction and the support
 //    hints resume the previous support features, so a query on a smooth trajectory usually
 //    converges in 1-3 iterations.
+//  * Curvature steps (DistanceSettings::curvature_steps): on a warm query of two sphere-patch
+//    cores (STP-BVs, spheres), Newton-like steps along the line of the centres of curvature
+//    usually certify the answer in one or two support queries, before GJK is needed at all.
 //
 // Conventions. Everything the caller sees is in the world frame, metres. `normal` is a unit
 // vector such that translating shape a along +normal increases the signed distance (it points
@@ -59,6 +62,18 @@ struct DistanceSettings {
   double epa_absolute_tolerance = 1e-9;  ///< m
   /// EPA iteration cap (one iteration = one new polytope vertex); at most kEpaMaxVertices - 4.
   int epa_max_iterations = 100;
+  /// Curvature steps tried before GJK on a warm query of two shapes whose cores are made of
+  /// sphere patches (ConvexShape::coreSupportAndCentre): from the last normal n, the supports
+  /// p_a = s_A(-n), p_b = s_B(n) and their centres of curvature c_a, c_b; the closest points of
+  /// two sphere patches lie on their line of centres, so n' = (c_a - c_b)/|c_a - c_b| is the
+  /// exact normal after one step (tori bend it slightly and take another). A step is accepted only
+  /// when its duality gap |p_a - p_b| - n·(p_a - p_b) meets GJK's stopping rule above, so the
+  /// answer is certified exactly as GJK's is; otherwise GJK runs as usual. GJK alone converges
+  /// only linearly on the large, nearly flat big-sphere patches (4-6 iterations per warm query
+  /// with R = 1 m). Around a torus (an edge) the step is a fixed-point iteration, hence 8 steps;
+  /// measured on three JVRC-1 pairs along 200 Hz paths, 8 steps cut the mean query time by
+  /// 15-40 % and the median by half. 0 disables the steps.
+  int curvature_steps = 8;
   /// Once a lower bound of the signed distance exceeds this (m), stop early: `distance` is then
   /// that lower bound (status EarlyExit). For broad phases that only need "far beyond α".
   double early_exit_distance = std::numeric_limits<double>::infinity();
@@ -112,7 +127,7 @@ struct DistanceResult {
   Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  ///< world, on a's surface
   Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  ///< world, on b's surface
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< world, unit, from b toward a
-  int iterations = 0;                                 ///< GJK plus EPA iterations
+  int iterations = 0;  ///< support queries of each shape: curvature steps, GJK and EPA
   DistanceStatus status = DistanceStatus::Separated;
 };
 

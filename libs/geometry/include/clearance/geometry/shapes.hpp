@@ -24,6 +24,9 @@ class Sphere final : public ConvexShape {
   double radius() const { return radius_; }
 
   Eigen::Vector3d coreSupport(const Eigen::Vector3d& direction, SupportHint& hint) const override;
+  /// The core is the centre point itself.
+  bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
+                            Eigen::Vector3d& support, Eigen::Vector3d& centre) const override;
   double margin() const override { return radius_; }
   BoundingSphere boundingSphere() const override;
 

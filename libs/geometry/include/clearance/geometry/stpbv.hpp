@@ -104,6 +104,10 @@ class StpBv final : public ConvexShape {
   explicit StpBv(StpBvDescription description);
 
   Eigen::Vector3d coreSupport(const Eigen::Vector3d& direction, SupportHint& hint) const override;
+  /// Every patch is spherical about a point: the vertex itself, the face's centre, or for a torus
+  /// the point of its circle of centres that the direction selects.
+  bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
+                            Eigen::Vector3d& support, Eigen::Vector3d& centre) const override;
   double margin() const override { return description_.r; }
   BoundingSphere boundingSphere() const override { return bounding_sphere_; }
 
