@@ -396,7 +396,13 @@ DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& po
         cache.simplex_b[0] = pb_local;
         return result;
       }
-      const Vector3d cb = rotation_ab * cb_local + translation_ab;
+      // Centres facing each other: a torus's depends on where the other centre is, so a's is
+      // taken facing b's and then b's facing a's (exact when at most one of them is a torus).
+      Vector3d cb = rotation_ab * cb_local + translation_ab;
+      a.coreCentreFacing(cache.hint_a, cb, ca);
+      if (b.coreCentreFacing(cache.hint_b, rotation_ab.transpose() * (ca - translation_ab),
+                             cb_local))
+        cb = rotation_ab * cb_local + translation_ab;
       const Vector3d centres = ca - cb;
       const double centres_norm = centres.norm();
       if (!(centres_norm > 0.0)) break;

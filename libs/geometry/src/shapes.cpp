@@ -51,6 +51,12 @@ bool Sphere::coreSupportAndCentre(const Eigen::Vector3d& /*direction*/, SupportH
   return true;
 }
 
+bool Sphere::coreCentreFacing(const SupportHint& /*hint*/, const Eigen::Vector3d& /*toward*/,
+                              Eigen::Vector3d& centre) const {
+  centre.setZero();
+  return true;
+}
+
 BoundingSphere Sphere::boundingSphere() const {
   return {Eigen::Vector3d::Zero(), radius_};
 }

@@ -436,6 +436,22 @@ bool StpBv::coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& 
   return true;
 }
 
+bool StpBv::coreCentreFacing(const SupportHint& hint, const Eigen::Vector3d& toward,
+                             Eigen::Vector3d& centre) const {
+  if (hint.feature < 0 || hint.feature >= patchCount()) return false;
+  const Patch& patch = patches_[static_cast<std::size_t>(hint.feature)];
+  centre = patch.center;
+  if (patch.kind != Kind::kTorus) return true;
+  // The support in direction v uses the circle point opposite v's part across the axis; at the
+  // optimum v lies along the line from that point to `toward`, so the point is opposite
+  // `toward`'s part across the axis.
+  const Eigen::Vector3d offset = toward - patch.center;
+  const Eigen::Vector3d across = offset - patch.axis * patch.axis.dot(offset);
+  const double across_norm = across.norm();
+  if (across_norm > 0.0) centre -= (patch.circle_radius / across_norm) * across;
+  return true;
+}
+
 Eigen::Vector3d StpBv::coreSupportBruteForce(const Eigen::Vector3d& direction, int* patch) const {
   const int id = bruteForcePatch(direction);
   if (patch != nullptr) *patch = id;

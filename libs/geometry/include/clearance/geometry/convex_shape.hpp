@@ -52,6 +52,18 @@ class ConvexShape {
     return false;
   }
 
+  /// The centre of curvature of the core patch that `hint` names (the last support's), facing
+  /// the point `toward` (shape frame): where the patch's centre depends on the direction (a
+  /// torus), the one on the line to `toward` at the optimum; elsewhere the patch's fixed centre.
+  /// Returns false for shapes without centres (the default). Must not allocate or throw.
+  virtual bool coreCentreFacing(const SupportHint& hint, const Eigen::Vector3d& toward,
+                                Eigen::Vector3d& centre) const {
+    (void)hint;
+    (void)toward;
+    (void)centre;
+    return false;
+  }
+
   /// Support point of the whole shape (core + margin * direction).
   Eigen::Vector3d support(const Eigen::Vector3d& direction, SupportHint& hint) const {
     return coreSupport(direction, hint) + margin() * direction;

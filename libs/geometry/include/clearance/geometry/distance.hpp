@@ -64,16 +64,17 @@ struct DistanceSettings {
   int epa_max_iterations = 100;
   /// Curvature steps tried before GJK on a warm query of two shapes whose cores are made of
   /// sphere patches (ConvexShape::coreSupportAndCentre): from the last normal n, the supports
-  /// p_a = s_A(-n), p_b = s_B(n) and their centres of curvature c_a, c_b; the closest points of
-  /// two sphere patches lie on their line of centres, so n' = (c_a - c_b)/|c_a - c_b| is the
-  /// exact normal after one step (tori bend it slightly and take another). A step is accepted only
-  /// when its duality gap |p_a - p_b| - n·(p_a - p_b) meets GJK's stopping rule above, so the
-  /// answer is certified exactly as GJK's is; otherwise GJK runs as usual. GJK alone converges
-  /// only linearly on the large, nearly flat big-sphere patches (4-6 iterations per warm query
-  /// with R = 1 m). Around a torus (an edge) the step is a fixed-point iteration, hence 8 steps;
-  /// measured on three JVRC-1 pairs along 200 Hz paths, 8 steps cut the mean query time by
-  /// 15-40 % and the median by half. 0 disables the steps.
-  int curvature_steps = 8;
+  /// p_a = s_A(-n), p_b = s_B(n) and the centres of curvature c_a, c_b of their patches, facing
+  /// each other (ConvexShape::coreCentreFacing: a torus's centre depends on the other point).
+  /// The closest points of two sphere patches lie on their line of centres, so
+  /// n' = (c_a - c_b)/|c_a - c_b| is exact in one step once the patches are the right ones. A
+  /// step is accepted only when its duality gap |p_a - p_b| - n·(p_a - p_b) meets GJK's stopping
+  /// rule above, so the answer is certified exactly as GJK's is; otherwise GJK runs as usual from
+  /// the same cache. Why: GJK alone converges only linearly on the large, nearly flat big-sphere
+  /// patches (3.4-4.4 support queries per warm query on JVRC-1 pairs with R = 1 m). Measured on
+  /// three JVRC-1 pairs along 200 Hz paths: mean query time 0.38-0.54 us -> 0.18-0.24 us with 4
+  /// steps (2 give 0.23-0.33, 8 no better than 4). 0 disables them.
+  int curvature_steps = 4;
   /// Once a lower bound of the signed distance exceeds this (m), stop early: `distance` is then
   /// that lower bound (status EarlyExit). For broad phases that only need "far beyond α".
   double early_exit_distance = std::numeric_limits<double>::infinity();

@@ -27,6 +27,8 @@ class Sphere final : public ConvexShape {
   /// The core is the centre point itself.
   bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
                             Eigen::Vector3d& support, Eigen::Vector3d& centre) const override;
+  bool coreCentreFacing(const SupportHint& hint, const Eigen::Vector3d& toward,
+                        Eigen::Vector3d& centre) const override;
   double margin() const override { return radius_; }
   BoundingSphere boundingSphere() const override;
 

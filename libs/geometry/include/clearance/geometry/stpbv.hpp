@@ -108,6 +108,10 @@ class StpBv final : public ConvexShape {
   /// the point of its circle of centres that the direction selects.
   bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
                             Eigen::Vector3d& support, Eigen::Vector3d& centre) const override;
+  /// For a torus, the point of its circle of centres opposite `toward` (the lemon surface's
+  /// generating sphere that faces it); for the spheres, their centre.
+  bool coreCentreFacing(const SupportHint& hint, const Eigen::Vector3d& toward,
+                        Eigen::Vector3d& centre) const override;
   double margin() const override { return description_.r; }
   BoundingSphere boundingSphere() const override { return bounding_sphere_; }
 
