@@ -73,7 +73,8 @@ struct DistanceSettings {
   /// the same cache. Why: GJK alone converges only linearly on the large, nearly flat big-sphere
   /// patches (3.4-4.4 support queries per warm query on JVRC-1 pairs with R = 1 m). Measured on
   /// three JVRC-1 pairs along 200 Hz paths: mean query time 0.38-0.54 us -> 0.18-0.24 us with 4
-  /// steps (2 give 0.23-0.33, 8 no better than 4). 0 disables them.
+  /// steps (2 give 0.23-0.33, 8 no better than 4). Cold queries do not try them: from the
+  /// centre-to-centre direction they cost more than they save (1.13 -> 1.31 us). 0 disables them.
   int curvature_steps = 4;
   /// Once a lower bound of the signed distance exceeds this (m), stop early: `distance` is then
   /// that lower bound (status EarlyExit). For broad phases that only need "far beyond α".
