@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "clearance/model/kinematics.hpp"
@@ -105,6 +106,8 @@ TEST_P(KinematicsOnRobot, FixedBaseMatchesKdl) {
     }
   }
   EXPECT_GT(compared_links, 0);
+  std::cout << "[ kdl ] " << GetParam() << " fixed: worst pose " << worst_pose
+            << ", worst Jacobian " << worst_jac << "\n";
   EXPECT_LT(worst_pose, kKdlTolerance) << GetParam();
   EXPECT_LT(worst_jac, kKdlTolerance) << GetParam();
 }
@@ -141,6 +144,8 @@ TEST_P(KinematicsOnRobot, FloatingBaseMatchesKdlComposedWithTheBase) {
       worst_jac = std::max(worst_jac, (expected - J.rightCols(m.nv - 6)).cwiseAbs().maxCoeff());
     }
   }
+  std::cout << "[ kdl ] " << GetParam() << " floating: worst pose " << worst_pose
+            << ", worst Jacobian " << worst_jac << "\n";
   EXPECT_LT(worst_pose, kKdlTolerance) << GetParam();
   EXPECT_LT(worst_jac, kKdlTolerance) << GetParam();
 }
@@ -161,6 +166,8 @@ TEST_P(KinematicsOnRobot, JacobiansMatchFiniteDifferencesThroughIntegration) {
         worst = std::max(worst, (fd[l] - J).cwiseAbs().maxCoeff());
       }
     }
+    std::cout << "[ fd ] " << GetParam() << (floating ? " floating" : " fixed") << ": worst "
+              << worst << "\n";
     EXPECT_LT(worst, kFdTolerance) << GetParam() << (floating ? " floating" : " fixed");
   }
 }
