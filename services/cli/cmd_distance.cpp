@@ -26,11 +26,8 @@
 #include "clearance/geometry/shapes.hpp"
 #include "cli.hpp"
 
-#if __has_include(<clearance/geometry/sch_io.hpp>)
 #include <clearance/geometry/sch_io.hpp>
 #include <clearance/geometry/stpbv.hpp>
-#define CLEARANCE_CLI_HAVE_SCH_IO 1
-#endif
 
 namespace clearance::cli {
 namespace {
@@ -92,15 +89,10 @@ std::unique_ptr<ConvexShape> parseShape(const std::string& text, const std::stri
   if (!probe)
     throw UsageError(option + ": '" + text +
                      "' is neither a readable file nor sphere:R, box:X,Y,Z or capsule:R,L");
-#ifdef CLEARANCE_CLI_HAVE_SCH_IO
   if (looksLikeQhullFile(text))
     return std::make_unique<geometry::ConvexPolytope>(
         geometry::ConvexPolytope::fromPoints(geometry::readPolyhedronPoints(text)));
   return std::make_unique<geometry::StpBv>(geometry::readStpBvText(text));
-#else
-  (void)looksLikeQhullFile;
-  throw UsageError(option + ": '" + text + "': this build cannot read shape files");
-#endif
 }
 
 /// Pose from 7 numbers "x y z qx qy qz qw" starting at values[offset].

@@ -53,11 +53,12 @@ nlohmann::json resultJson(const proximity::ProximityModel& pm,
   e["distance"] = r.distance;
   e["exact"] = r.exact;
   e["activation_distance"] = r.activation_distance;
-  e["point_a"] = toJson(r.point_a);
-  e["point_b"] = toJson(r.point_b);
-  e["normal"] = toJson(r.normal);
+  // A culled pair is far: its distance is a lower bound and it has no witness points.
+  e["point_a"] = r.exact ? toJson(r.point_a) : nlohmann::json(nullptr);
+  e["point_b"] = r.exact ? toJson(r.point_b) : nlohmann::json(nullptr);
+  e["normal"] = r.exact ? toJson(r.normal) : nlohmann::json(nullptr);
   e["gradient"] = vectorJson(r.gradient);
-  e["status"] = geometry::toString(r.status);
+  e["status"] = r.exact ? geometry::toString(r.status) : "far";
   return e;
 }
 

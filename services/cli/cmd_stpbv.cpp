@@ -21,10 +21,7 @@
 #include "clearance/geometry/stpbv_mesh.hpp"
 #include "cli.hpp"
 
-#if __has_include(<clearance/model/urdf_loader.hpp>)
 #include <clearance/model/urdf_loader.hpp>
-#define CLEARANCE_STPBV_HAVE_URDF 1
-#endif
 
 namespace clearance::cli {
 namespace {
@@ -33,7 +30,6 @@ namespace {
 constexpr int kVolumeSubdivisions = 3;
 
 std::vector<Eigen::Vector3d> pointsFromUrdf(const Args& args) {
-#ifdef CLEARANCE_STPBV_HAVE_URDF
   model::LoadOptions options;
   for (const auto& spec : args.all("package-path")) {
     const auto eq = spec.find('=');
@@ -55,10 +51,6 @@ std::vector<Eigen::Vector3d> pointsFromUrdf(const Args& args) {
     known += (known.empty() ? "" : ", ") + body.link;
   throw UsageError("--link: no link with collision geometry named '" + link + "' (links: " + known +
                    ")");
-#else
-  (void)args;
-  throw UsageError("--urdf: this build has no URDF loader; use --hull or --points");
-#endif
 }
 
 int runStpBv(const std::vector<std::string>& argv) {

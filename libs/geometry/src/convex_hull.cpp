@@ -170,8 +170,10 @@ ConvexHull computeConvexHull(const std::vector<Eigen::Vector3d>& points) {
   Eigen::MatrixXd centred(points.size(), 3);
   for (std::size_t i = 0; i < points.size(); ++i)
     centred.row(static_cast<Eigen::Index>(i)) = (points[i] - centroid).transpose();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinV);
-  const Eigen::Vector3d singular = svd.singularValues();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeFullV);  // V is 3 x 3 always
+  // With fewer than 3 points the thin SVD has fewer than 3 singular values: pad with zeros.
+  Eigen::Vector3d singular = Eigen::Vector3d::Zero();
+  singular.head(svd.singularValues().size()) = svd.singularValues();
   double magnitude = 0.0;
   for (const auto& p : points)
     magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());

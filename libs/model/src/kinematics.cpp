@@ -188,8 +188,7 @@ void addPointJacobian(const Model& model, const Data& data, int link, const Eige
   for (const Model::SupportEntry& e : supportOf(model, link)) {
     const int ji = e.joint;
     const int col = e.column;
-    double factor = e.factor;
-    factor *= weight;
+    const double factor = e.factor * weight;
     switch (e.type) {
       case JointType::Revolute:
       case JointType::Continuous: {
@@ -224,7 +223,7 @@ void linkJacobian(const Model& model, const Data& data, int link, Eigen::Ref<Eig
   for (const Model::SupportEntry& e : supportOf(model, link)) {
     const int ji = e.joint;
     const int col = e.column;
-    double factor = e.factor;
+    const double factor = e.factor;
     switch (e.type) {
       case JointType::Revolute:
       case JointType::Continuous: {
@@ -255,8 +254,7 @@ void addProjectedPointJacobian(const Model& model, const Data& data, int link,
   for (const Model::SupportEntry& e : supportOf(model, link)) {
     const int ji = e.joint;
     const int col = e.column;
-    double factor = e.factor;
-    factor *= weight;
+    const double factor = e.factor * weight;
     switch (e.type) {
       case JointType::Revolute:
       case JointType::Continuous:

@@ -153,6 +153,10 @@ PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>
       const auto s = patternPairs(p, "proximity.pairs.include");
       chosen.insert(s.begin(), s.end());
     }
+    // Every other candidate is reported too, so that a missing pair always has a reason.
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b)
+        if (!chosen.count({a, b})) excluded[{a, b}] = "not in proximity.pairs.include";
   } else {
     for (int a = 0; a < n; ++a)
       for (int b = a + 1; b < n; ++b)
@@ -222,13 +226,18 @@ PairSet buildPairSet(const model::Model& model, const std::vector<CollisionBody>
     }
   }
 
+  // Activation overrides, later entries winning, matched once.
+  std::map<std::pair<int, int>, double> activation;
+  for (const auto& [pattern, distance] : pc.activation_overrides)
+    for (const auto& ab : patternPairs(pattern, "proximity.pairs.activation"))
+      activation[ab] = distance;
+
   PairSet set;
   for (const auto& [a, b] : candidates) {
     if (excluded.count({a, b})) continue;
     BodyPair p{a, b, config.activation_distance};
-    for (const auto& [pattern, distance] : pc.activation_overrides)
-      for (const auto& ab : patternPairs(pattern, "proximity.pairs.activation"))
-        if (ab == std::make_pair(a, b)) p.activation_distance = distance;
+    if (auto it = activation.find({a, b}); it != activation.end())
+      p.activation_distance = it->second;
     if (p.activation_distance > config.monitoring_distance)
       throw ConfigError("pair " + pairName(bodies, a, b) +
                         ": activation distance above monitoring_distance");

@@ -52,26 +52,33 @@ void evaluatePair(const ProximityModel& model, const model::Model& robot, const 
                   const geometry::ConvexShape& b, const Eigen::Isometry3d& pose_b, int link_b,
                   geometry::DistanceCache& cache, PairResult& out, ProximityData& data) {
   const ProximitySettings& s = model.settings();
-  const double bound = boundDistance(a.boundingSphere(), pose_a, b.boundingSphere(), pose_b);
-  if (bound > s.monitoring_distance) {
+  // A pair is monitored up to the monitoring distance, and never culled inside its own
+  // activation distance (an obstacle's may exceed the monitoring distance).
+  const double monitored = std::max(s.monitoring_distance, out.activation_distance);
+  auto reportFar = [&](double lower_bound) {
     if (out.exact) out.gradient.setZero();
     out.exact = false;
-    out.distance = bound;
+    out.distance = lower_bound;
+    out.point_a.setZero();
+    out.point_b.setZero();
+    out.normal = Eigen::Vector3d::UnitX();
     out.status = geometry::DistanceStatus::EarlyExit;
     ++data.culled_pairs;
+  };
+  const double bound = boundDistance(a.boundingSphere(), pose_a, b.boundingSphere(), pose_b);
+  if (bound > monitored) {
+    reportFar(bound);
     return;
   }
   geometry::DistanceSettings ds = s.distance;
-  ds.early_exit_distance = s.monitoring_distance;
+  ds.early_exit_distance = monitored;
   const geometry::DistanceResult r = geometry::computeDistance(a, pose_a, b, pose_b, cache, ds);
-  out.distance = r.distance;
-  out.status = r.status;
   if (r.status == geometry::DistanceStatus::EarlyExit) {
-    if (out.exact) out.gradient.setZero();
-    out.exact = false;
-    ++data.culled_pairs;
+    reportFar(r.distance);
     return;
   }
+  out.distance = r.distance;
+  out.status = r.status;
   out.exact = true;
   ++data.exact_queries;
   out.point_a = r.point_a;

@@ -21,8 +21,18 @@ ProximitySetup buildProximitySetup(const DeploymentConfig& config) {
   }
 
   const ProximityConfig& pc = config.proximity;
-  std::vector<CollisionBody> bodies = buildCollisionBodies(setup.robot, pc, &setup.build_stats);
-  PairSet pairs = buildPairSet(m, bodies, pc);
+  std::vector<CollisionBody> bodies;
+  try {
+    bodies = buildCollisionBodies(setup.robot, pc, &setup.build_stats);
+  } catch (const ConfigError& e) {
+    throw ConfigError(config.path + ": " + e.what());
+  }
+  PairSet pairs;
+  try {
+    pairs = buildPairSet(m, bodies, pc);
+  } catch (const ConfigError& e) {
+    throw ConfigError(config.path + ": " + e.what());
+  }
   ProximitySettings settings;
   settings.monitoring_distance = pc.monitoring_distance;
   setup.proximity = std::make_unique<ProximityModel>(std::move(bodies), std::move(pairs), m.nv,

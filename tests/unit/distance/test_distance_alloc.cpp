@@ -2,12 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <clearance/geometry/sch_io.hpp>
 #include "../../common/shared_data.hpp"
 #include "alloc_counter.hpp"
-#if __has_include(<clearance/geometry/sch_io.hpp>)
-#include <clearance/geometry/sch_io.hpp>
-#define CLEARANCE_TEST_HAVE_SCH_IO 1
-#endif
 #include "distance_test_helpers.hpp"
 
 namespace clearance::geometry {
@@ -48,7 +45,6 @@ TEST(DistanceAlloc, NoAllocationInComputeDistance) {
   EXPECT_GT(deep, 100);  // EPA was exercised
 }
 
-#ifdef CLEARANCE_TEST_HAVE_SCH_IO
 TEST(DistanceAlloc, NoAllocationBetweenStpBvs) {
   CLEARANCE_REQUIRE_SHARED(head_path, "data/sch-reference/jvrc1/NECK_P_S.txt");
   CLEARANCE_REQUIRE_SHARED(wrist_path, "data/sch-reference/jvrc1/R_WRIST_Y_S.txt");
@@ -66,7 +62,6 @@ TEST(DistanceAlloc, NoAllocationBetweenStpBvs) {
   EXPECT_EQ(scope.allocations(), 0u);
   EXPECT_TRUE(std::isfinite(checksum));
 }
-#endif
 
 }  // namespace
 }  // namespace clearance::geometry

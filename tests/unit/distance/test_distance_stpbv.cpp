@@ -20,21 +20,15 @@
 #include "distance_test_helpers.hpp"
 #include "fcl_oracle.hpp"
 
-#if __has_include( \
-    <clearance/geometry/stpbv_builder.hpp>) && __has_include(<clearance/geometry/sch_io.hpp>)
 #include <clearance/geometry/sch_io.hpp>
 #include <clearance/geometry/stpbv.hpp>
 #include <clearance/geometry/stpbv_builder.hpp>
-#define CLEARANCE_TEST_HAVE_STPBV 1
-#endif
 
 namespace clearance::geometry {
 namespace {
 
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
-
-#ifdef CLEARANCE_TEST_HAVE_STPBV
 
 constexpr double kSmallRadius = 0.005;
 constexpr double kBigRadius = 1.0;
@@ -185,14 +179,6 @@ TEST(DistanceStpBv, ReferenceFilesAgainstPrimitives) {
     }
   }
 }
-
-#else
-
-TEST(DistanceStpBv, Jvrc1BodiesWithinTheHullBound) {
-  GTEST_SKIP() << "stpbv_builder.hpp / sch_io.hpp not in this build yet";
-}
-
-#endif
 
 }  // namespace
 }  // namespace clearance::geometry

@@ -61,6 +61,13 @@ TEST(ConvexHull, FlatInputGivesExtremePointsAndZeroVolume) {
   EXPECT_DOUBLE_EQ((segment.vertices[0] - segment.vertices[1]).norm(), std::sqrt(12.0));
   const cg::ConvexHull point = cg::computeConvexHull({{1, 2, 3}, {1, 2, 3}});
   EXPECT_EQ(point.vertices.size(), 1u);
+  // One and two points: the SVD has fewer than three singular values.
+  const cg::ConvexHull single = cg::computeConvexHull({{1, 2, 3}});
+  ASSERT_EQ(single.vertices.size(), 1u);
+  EXPECT_EQ(single.vertices[0], Eigen::Vector3d(1, 2, 3));
+  const cg::ConvexHull two = cg::computeConvexHull({{0, 0, 0}, {0, 0, 1}});
+  EXPECT_EQ(two.vertices.size(), 2u);
+  EXPECT_EQ(two.volume, 0.0);
 }
 
 TEST(ConvexHull, RejectsEmptyAndNonFiniteInput) {

@@ -20,8 +20,10 @@
 namespace clearance::proximity {
 
 struct ProximitySettings {
-  /// Pairs whose broad-phase lower bound (distance of the bounding spheres) exceeds this (m) skip
-  /// the exact query and are reported far, with that bound as their distance.
+  /// Pairs whose broad-phase lower bound (distance of the bounding spheres, or GJK's own lower
+  /// bound) exceeds this (m), or their activation distance when larger, skip the exact query and
+  /// are reported far: exact = false, that bound as their distance, zero gradient, and zero
+  /// witness points (not meaningful).
   double monitoring_distance = 0.10;
   geometry::DistanceSettings distance;
   bool gradients = true;

@@ -9,6 +9,10 @@
 
 namespace clearance::proximity {
 
+/// Activation distance (m) of an obstacle whose description gives none: the paper's value for
+/// its 25 cm ball.
+inline constexpr double kDefaultObstacleActivation = 0.1;
+
 struct ProximitySetup {
   DeploymentConfig config;
   model::RobotDescription robot;
