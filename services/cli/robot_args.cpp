@@ -1,5 +1,7 @@
 #include "robot_args.hpp"
 
+#include "clearance/proximity/deployment_config.hpp"
+
 #include <cmath>
 #include <iostream>
 
@@ -7,11 +9,22 @@ namespace clearance::cli {
 
 model::RobotDescription loadRobotFromArgs(const Args& args, bool load_geometry) {
   model::LoadOptions options;
+  std::string urdf;
+  if (const auto config = args.get("config")) {
+    if (args.get("urdf")) throw UsageError("give --urdf or --config, not both");
+    const proximity::DeploymentConfig deployment = proximity::loadDeploymentConfig(*config);
+    urdf = deployment.robot.urdf;
+    for (const auto& [name, dir] : deployment.robot.package_paths)
+      options.package_paths.add(name, dir);
+    options.floating_base = deployment.robot.floating_base;
+  } else {
+    urdf = args.require("urdf");
+  }
   for (const auto& spec : args.all("package-path"))
     options.package_paths.addSpec(spec);
-  options.floating_base = args.flag("floating-base");
+  options.floating_base = options.floating_base || args.flag("floating-base");
   options.load_geometry = load_geometry;
-  model::RobotDescription robot = model::loadUrdf(args.require("urdf"), options);
+  model::RobotDescription robot = model::loadUrdf(urdf, options);
   for (const auto& w : robot.warnings)
     std::cerr << "warning: " << w << "\n";
   return robot;

@@ -14,10 +14,11 @@ namespace clearance::cli {
 
 /// Option names to pass to Args for the robot-loading options.
 inline const std::vector<std::string> kRobotFlags = {"floating-base"};
-inline const std::vector<std::string> kRobotValued = {"urdf", "package-path"};
+inline const std::vector<std::string> kRobotValued = {"urdf", "package-path", "config"};
 
-/// Loads the robot named by --urdf with the package paths and floating-base flag given. Prints the
-/// loader's warnings on stderr.
+/// Loads the robot named by --urdf with the package paths and floating-base flag given, or the
+/// `robot:` section of the deployment file --config (its URDF, package paths, floating base).
+/// Prints the loader's warnings on stderr.
 model::RobotDescription loadRobotFromArgs(const Args& args, bool load_geometry);
 
 nlohmann::json toJson(const Eigen::Vector3d& v);

@@ -238,3 +238,27 @@ TEST(DeploymentConfig, PathsResolveFromTheFileAndSharedVariable) {
 
 }  // namespace
 }  // namespace clearance
+
+namespace clearance {
+namespace {
+
+// The README's deployment example is documentation users copy: it must load and build.
+TEST(DeploymentConfig, TheReadmeExampleLoads) {
+  REQUIRE_JVRC();
+  const std::string readme = testing::readTextFile(testing::sourceDir() + "/README.md");
+  const auto begin = readme.find("```yaml\nrobot:");
+  ASSERT_NE(begin, std::string::npos) << "README.md has no deployment example";
+  const auto end = readme.find("```", begin + 7);
+  std::string yaml = readme.substr(begin + 8, end - begin - 8);
+  // Keep the test's cache out of the user's home.
+  const auto cache = yaml.find("~/.cache/clearance/stpbv");
+  ASSERT_NE(cache, std::string::npos);
+  yaml.replace(cache, std::string("~/.cache/clearance/stpbv").size(), "none");
+  const auto setup = proximity::buildProximitySetup(
+      proximity::loadDeploymentConfig(testing::writeDeployment(yaml, "readme")));
+  EXPECT_GT(setup.proximity->pairs().pairs.size(), 0u);
+  EXPECT_EQ(setup.obstacles->size(), 2);
+}
+
+}  // namespace
+}  // namespace clearance
