@@ -23,5 +23,6 @@ add_dependencies(test_distance_cli clearance)
 
 clearance_add_gtest(test_distance_fcl
   SOURCES test_distance_fcl.cpp test_distance_robustness.cpp test_distance_stpbv.cpp
+  test_distance_stpbv_robustness.cpp
   LIBS clearance_geometry fcl)
 clearance_system_includes(test_distance_fcl fcl)
