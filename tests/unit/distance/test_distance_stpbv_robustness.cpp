@@ -101,7 +101,8 @@ TEST(DistanceStpBvRobustness, RandomTouchingDeepAndIdenticalPosesAtThreeScales) 
     }
     if (!hulls_collide) {
       const double d_hull = test::fclDistance(*a.hull, pa, *b.hull, pb);
-      const double tolerance = 1e-6 * reach + 2e-6;  // FCL's accuracy on these hulls
+      // Ours is an upper bound within a relative 1e-6 (GJK's default), FCL's about as accurate.
+      const double tolerance = 2e-6 * (reach + d_hull) + 2e-6;
       if (d_hull > slack + tolerance) {
         EXPECT_LE(r.distance, d_hull - r_sum + tolerance) << "pair " << k;
         EXPECT_GE(r.distance, d_hull - slack - tolerance) << "pair " << k;
