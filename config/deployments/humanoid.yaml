@@ -20,6 +20,8 @@ proximity:
       - [l_hip_y_link, l_hip_p_link]
       - [chest_link, "*_shoulder_r_link"]
       - [chest_link, "*_shoulder_y_link"]
+      - [r_shoulder_p_link, r_shoulder_y_link]
+      - [l_shoulder_p_link, l_shoulder_y_link]
   obstacles:
     - name: ball
       shape: sphere

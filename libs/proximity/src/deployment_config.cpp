@@ -67,6 +67,22 @@ class Reader {
     return v;
   }
 
+  /// An integer in [lo, hi]; "0.5" or "1e20" are refused, not truncated.
+  long long integer(const YAML::Node& node, const std::string& key, long long lo,
+                    long long hi) const {
+    long long v = 0;
+    try {
+      v = node.as<long long>();
+    } catch (const YAML::Exception&) {
+      fail(node, key, "expected an integer, got '" + scalarText(node) + "'");
+    }
+    if (v < lo || v > hi)
+      fail(node, key,
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+               scalarText(node));
+    return v;
+  }
+
   std::string text(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) fail(node, key, "expected a string");
     return node.as<std::string>();
@@ -183,12 +199,10 @@ void readPairs(const Reader& in, const YAML::Node& node, PairsConfig& out) {
     in.fail(node, "proximity.pairs.srdf", "missing; mode srdf needs the SRDF's path");
   if (out.mode == PairsConfig::Mode::Explicit && out.include.empty())
     in.fail(node, "proximity.pairs.include", "missing; mode explicit needs a list of pairs");
-  if (const auto n = node["samples"]) {
-    const double v = in.positive(n, "proximity.pairs.samples", "configurations");
-    out.samples = static_cast<int>(v);
-  }
+  if (const auto n = node["samples"])
+    out.samples = static_cast<int>(in.integer(n, "proximity.pairs.samples", 1, 10000000));
   if (const auto n = node["seed"])
-    out.seed = static_cast<unsigned>(in.nonNegative(n, "proximity.pairs.seed"));
+    out.seed = static_cast<unsigned>(in.integer(n, "proximity.pairs.seed", 0, 4294967295LL));
   if (const auto a = node["activation"]) {
     if (!a.IsSequence())
       in.fail(a, "proximity.pairs.activation", "expected a list of {pair: [A, B], distance: D}");
@@ -275,7 +289,7 @@ void readProximity(const Reader& in, const YAML::Node& node, ProximityConfig& ou
   }
   if (const auto p = node["pairs"]) readPairs(in, p, out.pairs);
   if (const auto m = node["max_obstacles"])
-    out.max_obstacles = static_cast<int>(in.positive(m, "proximity.max_obstacles", "count"));
+    out.max_obstacles = static_cast<int>(in.integer(m, "proximity.max_obstacles", 0, 4096));
   if (const auto obs = node["obstacles"]) {
     if (!obs.IsSequence()) in.fail(obs, "proximity.obstacles", "expected a list");
     int i = 0;

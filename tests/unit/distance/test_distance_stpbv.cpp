@@ -33,21 +33,9 @@ using Eigen::Vector3d;
 constexpr double kSmallRadius = 0.005;
 constexpr double kBigRadius = 1.0;
 
-/// Largest sagitta of the big-sphere patches: a sphere of radius rho = R - r through the three
-/// vertices of a face of circumradius c rises rho - sqrt(rho^2 - c^2) above the face's plane.
+/// Largest sagitta of the big-sphere patches (StpBv::largestSagitta).
 double largestSagitta(const StpBv& stpbv) {
-  double largest = 0.0;
-  const double rho = stpbv.description().R - stpbv.description().r;
-  for (const auto& big : stpbv.description().big_spheres) {
-    const Vector3d& p = big.vertices[0];
-    const Vector3d u = big.vertices[1] - p, v = big.vertices[2] - p;
-    const double cross = u.cross(v).norm();
-    if (!(cross > 0.0)) continue;
-    const double circumradius = u.norm() * v.norm() * (u - v).norm() / (2.0 * cross);
-    largest =
-        std::max(largest, rho - std::sqrt(std::max(rho * rho - circumradius * circumradius, 0.0)));
-  }
-  return largest;
+  return stpbv.largestSagitta();
 }
 
 /// max over 2·10^4 directions u (a Fibonacci sphere) of h_stpbv(u) - r - h_hull(u): the measured

@@ -196,6 +196,8 @@ TEST(DeploymentConfig, BadInputIsRefusedByName) {
                     {"proximity.radii.r", "expected a number", "abc"});
   expectConfigError(robot + "proximity:\n  radii: {r: 0.5, R: 0.1}\n",
                     {"proximity.radii", "r < R"});
+  expectConfigError(robot + "proximity:\n  pairs:\n    mode: all\n    samples: 0.5\n",
+                    {"proximity.pairs.samples", "expected an integer", "0.5"});
   expectConfigError(robot + "proximity:\n  pairs:\n    mode: sometimes\n",
                     {"proximity.pairs.mode", "sometimes"});
   expectConfigError(
