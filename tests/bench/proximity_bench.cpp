@@ -16,6 +16,7 @@
 #include <cmath>
 #include <iostream>
 #include <iterator>
+#include <map>
 #include <random>
 
 #include "clearance/geometry/convex_hull.hpp"
@@ -275,6 +276,68 @@ void BM_JvrcCycle_AllPairs(benchmark::State& s) {
 BENCHMARK(BM_JvrcCycle_PaperPairs)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_JvrcCycle_AllPairs)->Unit(benchmark::kMicrosecond);
 
+/// Keeps every run's counters and times, for the closing summary.
+class SummaryReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      Entry& e = entries[r.benchmark_name()];
+      for (const auto& [name, counter] : r.counters)
+        e.counters[name] = counter.value;
+      e.mean_us = r.GetAdjustedRealTime() * 1e6 / benchmark::GetTimeUnitMultiplier(r.time_unit);
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  struct Entry {
+    std::map<std::string, double> counters;
+    double mean_us = 0.0;
+  };
+  std::map<std::string, Entry> entries;
+};
+
 }  // namespace
 
-BENCHMARK_MAIN();
+// The closing summary: ours against FCL per pair (median of single queries, and the mean), and
+// the cycle times, each against the targets on this machine.
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  SummaryReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+
+  auto entry = [&](const std::string& name) -> const SummaryReporter::Entry* {
+    auto it = reporter.entries.find(name);
+    return it == reporter.entries.end() ? nullptr : &it->second;
+  };
+  std::printf(
+      "\nsummary (targets: trajectory median <= 0.6 us and >= 3x FCL; cycles <= 50 / 200 us)\n");
+  for (int i = 0; i < static_cast<int>(std::size(kPairs)); ++i) {
+    for (const char* kind : {"Trajectory", "Random"}) {
+      const auto* ours = entry(std::string("BM_Pair") + kind + "_Ours/" + std::to_string(i));
+      const auto* fcl = entry(std::string("BM_Pair") + kind + "_Fcl/" + std::to_string(i));
+      if (!ours || !fcl || !ours->counters.count("median_us") || !fcl->counters.count("median_us"))
+        continue;
+      const double o = ours->counters.at("median_us"), f = fcl->counters.at("median_us");
+      const bool judged = std::string(kind) == "Trajectory";
+      std::printf(
+          "  %-26s %-10s ours %6.3f us (mean %6.3f)  FCL %6.3f us (mean %6.3f)  %4.1fx (mean "
+          "%4.1fx)%s\n",
+          (std::string(kPairs[i].a) + "/" + kPairs[i].b).c_str(), kind, o, ours->mean_us, f,
+          fcl->mean_us, f / o, fcl->mean_us / ours->mean_us,
+          judged ? (o <= 0.6 && f / o >= 3.0 ? "  met" : "  NOT met") : "");
+    }
+  }
+  for (const auto& [name, target] :
+       {std::pair<std::string, double>{"BM_JvrcCycle_PaperPairs", 50.0},
+        std::pair<std::string, double>{"BM_JvrcCycle_AllPairs", 200.0}}) {
+    const auto* e = entry(name);
+    if (!e) continue;
+    std::printf(
+        "  %-37s %7.1f us per cycle, %5.1f exact and %5.1f culled pairs  (target %.0f us)%s\n",
+        name.c_str(), e->mean_us, e->counters.count("exact") ? e->counters.at("exact") : 0.0,
+        e->counters.count("culled") ? e->counters.at("culled") : 0.0, target,
+        e->mean_us <= target ? "  met" : "  NOT met");
+  }
+  return 0;
+}
