@@ -576,6 +576,8 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
       std::count_if(d.tori.begin(), d.tori.end(), [](const StpBvTorus& t) { return t.real; }));
   report.degenerate_tori = static_cast<int>(d.tori.size()) - report.real_tori;
   report.dropped_vertices = report.hull_vertices - report.small_spheres;
+  while (!report.note.empty() && report.note.back() == ' ')
+    report.note.pop_back();
   if (report_out != nullptr) *report_out = report;
   return d;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -249,6 +250,14 @@ ObstacleConfig readObstacle(const Reader& in, const YAML::Node& node, int index)
     in.fail(node["shape"], key + ".shape",
             "'" + o.shape + "'; expected sphere, box, capsule or convex");
   }
+  // A size key another shape uses is a mistake, not something to ignore.
+  const std::map<std::string, std::set<std::string>> kSizeKeys = {{"sphere", {"radius"}},
+                                                                  {"capsule", {"radius", "length"}},
+                                                                  {"box", {"size"}},
+                                                                  {"convex", {"points"}}};
+  for (const char* size_key : {"radius", "length", "size", "points"})
+    if (node[size_key] && !kSizeKeys.at(o.shape).count(size_key))
+      in.fail(node[size_key], key + "." + size_key, std::string("not used by shape ") + o.shape);
   if (node["frame"]) o.frame = in.text(node["frame"], key + ".frame");
   o.pose << 0, 0, 0, 0, 0, 0, 1;
   if (const auto p = node["pose"]) {

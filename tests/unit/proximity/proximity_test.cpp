@@ -203,6 +203,9 @@ TEST(DeploymentConfig, BadInputIsRefusedByName) {
   expectConfigError(
       robot + "proximity:\n  pairs:\n    mode: explicit\n    include: [[nobody, base_link]]\n",
       {"proximity.pairs.include", "'nobody' matches no body"});
+  expectConfigError(
+      robot + "proximity:\n  obstacles:\n    - {name: b, shape: box, size: [1, 1, 1], radius: 3}\n",
+      {"obstacles[0].radius", "not used by shape box"});
   expectConfigError(robot + "proximity:\n  obstacles:\n    - {name: b, shape: cone, radius: 1}\n",
                     {"obstacles[0].shape", "cone"});
   expectConfigError(
