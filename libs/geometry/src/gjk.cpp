@@ -321,7 +321,7 @@ const char* toString(DistanceStatus status) {
 
 DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& pose_a,
                                const ConvexShape& b, const Eigen::Isometry3d& pose_b,
-                               DistanceCache& cache, const DistanceSettings& settings) {
+                               DistanceCache& cache, const DistanceSettings& settings) noexcept {
   using Eigen::Matrix3d;
   using Eigen::Vector3d;
   DistanceResult result;

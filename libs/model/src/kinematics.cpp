@@ -128,7 +128,8 @@ void checkVelocity(const Model& model, const Eigen::VectorXd& v, const std::stri
   }
 }
 
-void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+void forwardKinematics(const Model& model, Data& data,
+                       const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   const int n = model.nlinks();
   for (int i = 0; i < n; ++i) {
     const Joint& j = model.joints[i];
@@ -184,7 +185,7 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ei
 }
 
 void addPointJacobian(const Model& model, const Data& data, int link, const Eigen::Vector3d& p,
-                      double weight, Eigen::Ref<Eigen::MatrixXd> J) {
+                      double weight, Eigen::Ref<Eigen::MatrixXd> J) noexcept {
   for (const Model::SupportEntry& e : supportOf(model, link)) {
     const int ji = e.joint;
     const int col = e.column;
@@ -212,12 +213,13 @@ void addPointJacobian(const Model& model, const Data& data, int link, const Eige
 }
 
 void pointJacobian(const Model& model, const Data& data, int link, const Eigen::Vector3d& p,
-                   Eigen::Ref<Eigen::MatrixXd> J) {
+                   Eigen::Ref<Eigen::MatrixXd> J) noexcept {
   setZeroFast(J);
   addPointJacobian(model, data, link, p, 1.0, J);
 }
 
-void linkJacobian(const Model& model, const Data& data, int link, Eigen::Ref<Eigen::MatrixXd> J) {
+void linkJacobian(const Model& model, const Data& data, int link,
+                  Eigen::Ref<Eigen::MatrixXd> J) noexcept {
   setZeroFast(J);
   const Eigen::Vector3d& p = data.link_position[link];
   for (const Model::SupportEntry& e : supportOf(model, link)) {
@@ -250,7 +252,7 @@ void linkJacobian(const Model& model, const Data& data, int link, Eigen::Ref<Eig
 
 void addProjectedPointJacobian(const Model& model, const Data& data, int link,
                                const Eigen::Vector3d& p, const Eigen::Vector3d& n, double weight,
-                               Eigen::Ref<Eigen::VectorXd> g) {
+                               Eigen::Ref<Eigen::VectorXd> g) noexcept {
   for (const Model::SupportEntry& e : supportOf(model, link)) {
     const int ji = e.joint;
     const int col = e.column;
@@ -276,7 +278,7 @@ void addProjectedPointJacobian(const Model& model, const Data& data, int link,
   }
 }
 
-Eigen::Vector3d centerOfMass(const Model& model, const Data& data) {
+Eigen::Vector3d centerOfMass(const Model& model, const Data& data) noexcept {
   if (model.total_mass <= 0.0) return Eigen::Vector3d::Zero();
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int i = 0; i < model.nlinks(); ++i) {
@@ -287,7 +289,8 @@ Eigen::Vector3d centerOfMass(const Model& model, const Data& data) {
   return sum / model.total_mass;
 }
 
-void centerOfMassJacobian(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> J) {
+void centerOfMassJacobian(const Model& model, const Data& data,
+                          Eigen::Ref<Eigen::MatrixXd> J) noexcept {
   setZeroFast(J);
   if (model.total_mass <= 0.0) return;
   for (int i = 0; i < model.nlinks(); ++i) {
@@ -300,7 +303,7 @@ void centerOfMassJacobian(const Model& model, const Data& data, Eigen::Ref<Eigen
 
 void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                const Eigen::Ref<const Eigen::VectorXd>& v, double dt,
-               Eigen::Ref<Eigen::VectorXd> q_next) {
+               Eigen::Ref<Eigen::VectorXd> q_next) noexcept {
   for (const Joint& j : model.joints) {
     if (j.q_index < 0) continue;
     if (j.type != JointType::Floating) {

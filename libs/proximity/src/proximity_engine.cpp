@@ -96,7 +96,8 @@ void evaluatePair(const ProximityModel& model, const model::Model& robot, const 
 }  // namespace
 
 void computeProximity(const ProximityModel& model, const model::Model& robot,
-                      const model::Data& kin, const ObstacleSet& obstacles, ProximityData& data) {
+                      const model::Data& kin, const ObstacleSet& obstacles,
+                      ProximityData& data) noexcept {
   const auto& bodies = model.bodies();
   const int nb = static_cast<int>(bodies.size());
   for (int i = 0; i < nb; ++i) {

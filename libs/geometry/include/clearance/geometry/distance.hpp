@@ -137,6 +137,7 @@ struct DistanceResult {
 /// `cache` for the next query of the same pair. See the top of this file.
 DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& pose_a,
                                const ConvexShape& b, const Eigen::Isometry3d& pose_b,
-                               DistanceCache& cache, const DistanceSettings& settings = {});
+                               DistanceCache& cache,
+                               const DistanceSettings& settings = {}) noexcept;
 
 }  // namespace clearance::geometry

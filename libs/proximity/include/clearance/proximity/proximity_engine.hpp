@@ -87,6 +87,6 @@ struct ProximityData {
 /// phase and GJK on every pair and obstacle pair, and fills the gradients.
 void computeProximity(const ProximityModel& model, const model::Model& robot,
                       const model::Data& kinematics, const ObstacleSet& obstacles,
-                      ProximityData& data);
+                      ProximityData& data) noexcept;
 
 }  // namespace clearance::proximity
