@@ -23,3 +23,8 @@ target_link_libraries(clearance_proximity_bench PRIVATE clearance_proximity clea
   benchmark::benchmark fcl clearance_warnings)
 clearance_system_includes(clearance_proximity_bench fcl)
 # --- end clearance_proximity_bench
+
+# --- clearance_figures: the gradient-continuity figure (the paper's Fig. 4 idea) as CSV + SVG.
+add_executable(clearance_figures figure_continuity.cpp)
+target_link_libraries(clearance_figures PRIVATE clearance_geometry clearance_warnings)
+# --- end clearance_figures
