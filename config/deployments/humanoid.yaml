@@ -3,6 +3,9 @@
 robot:
   urdf: ../robots/humanoid/humanoid.urdf
   floating_base: true
+  reference_posture:    # arms 0.1 rad out: at rest every checked pair is >= 15 mm apart
+    r_shoulder_r_joint: -0.1
+    l_shoulder_r_joint: 0.1
 proximity:
   radii: {r: 0.005, R: 1.0}
   activation_distance: 0.01
