@@ -234,9 +234,16 @@ ConvexHull computeConvexHull(const std::vector<Eigen::Vector3d>& points) {
   int still_long = 0;
   int total_long = 0;
   qh_memfreeshort(qh, &still_long, &total_long);
-  if (exit_code != 0)
+  if (exit_code != 0) {
+    // qhull's report is a page long (options, statistics); its first QHnnnn line says what failed.
+    std::string reason = message;
+    if (const auto at = message.find("QH"); at != std::string::npos) {
+      const auto end = message.find('\n', at);
+      reason = message.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    }
     throw GeometryError("computeConvexHull: qhull failed (exit code " + std::to_string(exit_code) +
-                        ") on " + std::to_string(points.size()) + " points: " + message);
+                        ") on " + std::to_string(points.size()) + " points: " + reason);
+  }
   measure(hull);
   return hull;
 }
