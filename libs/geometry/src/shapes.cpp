@@ -82,10 +82,18 @@ BoundingSphere Capsule::boundingSphere() const {
 // ---------------------------------------------------------------------------------------------
 // Box
 
-Box::Box(const Eigen::Vector3d& sizes)
-    : half_sizes_(0.5 * requirePositive(sizes.x(), "box", "size x"),
-                  0.5 * requirePositive(sizes.y(), "box", "size y"),
-                  0.5 * requirePositive(sizes.z(), "box", "size z")) {}
+namespace {
+/// Validates x, then y, then z (constructor arguments have no evaluation order), so the message
+/// names the first bad size.
+Eigen::Vector3d checkedHalfSizes(const Eigen::Vector3d& sizes) {
+  const double x = requirePositive(sizes.x(), "box", "size x");
+  const double y = requirePositive(sizes.y(), "box", "size y");
+  const double z = requirePositive(sizes.z(), "box", "size z");
+  return 0.5 * Eigen::Vector3d(x, y, z);
+}
+}  // namespace
+
+Box::Box(const Eigen::Vector3d& sizes) : half_sizes_(checkedHalfSizes(sizes)) {}
 
 Eigen::Vector3d Box::coreSupport(const Eigen::Vector3d& direction, SupportHint& /*hint*/) const {
   return Eigen::Vector3d(direction.x() >= 0.0 ? half_sizes_.x() : -half_sizes_.x(),
