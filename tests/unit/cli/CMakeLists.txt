@@ -10,3 +10,8 @@ target_include_directories(clearance_model_cli_test SYSTEM PRIVATE /usr/include/
 # kdl_oracle.hpp, shared with the kinematics tests.
 target_include_directories(clearance_model_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../model)
 add_dependencies(clearance_model_cli_test clearance)
+
+# The contract of `clearance pairs` and `clearance proximity`, against the library.
+clearance_add_gtest(clearance_proximity_cli_test SOURCES proximity_cli_test.cpp
+  LIBS clearance_proximity nlohmann_json::nlohmann_json)
+add_dependencies(clearance_proximity_cli_test clearance)
