@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "shared_data.hpp"
 
 namespace clearance::testing {
@@ -54,6 +56,20 @@ inline std::optional<TestRobot> testRobot(const std::string& name) {
   if (name == "humanoid") return defaultHumanoid();
   return sharedRobot(name);
 }
+
+/// A test parameterised by robot name; skips, saying why, when the robot is absent. Override
+/// `lookup` for robots of the test's own.
+class RobotParamTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  virtual std::optional<TestRobot> lookup(const std::string& name) { return testRobot(name); }
+  void SetUp() override {
+    robot_ = lookup(GetParam());
+    if (!robot_)
+      GTEST_SKIP() << "model '" << GetParam()
+                   << "' not found: set CLEARANCE_SHARED to the shared/ folder";
+  }
+  std::optional<TestRobot> robot_;
+};
 
 inline std::vector<std::string> sharedRobotNames() {
   return {"jvrc1", "talos", "panda", "ur5"};

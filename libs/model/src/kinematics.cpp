@@ -30,6 +30,18 @@ std::string slotOwner(const Model& model, int index, bool velocity) {
   return "no joint";
 }
 
+/// Throws ModelError naming the first non-finite entry of q (or v) and the joint that owns it.
+void requireFinite(const Model& model, const Eigen::VectorXd& x, bool velocity,
+                   const std::string& what) {
+  for (int i = 0; i < x.size(); ++i) {
+    if (std::isfinite(x[i])) continue;
+    std::ostringstream msg;
+    msg << what << ": " << (velocity ? "v[" : "q[") << i << "] (" << slotOwner(model, i, velocity)
+        << ") is " << x[i] << ", expected a finite number";
+    throw ModelError(msg.str());
+  }
+}
+
 /// Scalar position of a 1-dof joint (mimic joints follow their leader).
 inline double jointValue(const Model& model, const Joint& j,
                          const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -91,14 +103,7 @@ void checkConfiguration(const Model& model, const Eigen::VectorXd& q, const std:
                                 : " (one per joint)");
     throw ModelError(msg.str());
   }
-  for (int i = 0; i < q.size(); ++i) {
-    if (!std::isfinite(q[i])) {
-      std::ostringstream msg;
-      msg << what << ": q[" << i << "] (" << slotOwner(model, i, false) << ") is " << q[i]
-          << ", expected a finite number";
-      throw ModelError(msg.str());
-    }
-  }
+  requireFinite(model, q, /*velocity=*/false, what);
   for (const Joint& j : model.joints) {
     if (j.type != JointType::Floating || j.q_index < 0) continue;
     const double norm = q.segment<4>(j.q_index + 3).norm();
@@ -118,14 +123,7 @@ void checkVelocity(const Model& model, const Eigen::VectorXd& v, const std::stri
     msg << what << ": velocity has " << v.size() << " values, expected nv = " << model.nv;
     throw ModelError(msg.str());
   }
-  for (int i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) {
-      std::ostringstream msg;
-      msg << what << ": v[" << i << "] (" << slotOwner(model, i, true) << ") is " << v[i]
-          << ", expected a finite number";
-      throw ModelError(msg.str());
-    }
-  }
+  requireFinite(model, v, /*velocity=*/true, what);
 }
 
 void forwardKinematics(const Model& model, Data& data,

@@ -198,15 +198,11 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& w) {
   return S;
 }
 
-class CliOnRobot : public ::testing::TestWithParam<std::string> {
+class CliOnRobot : public testing::RobotParamTest {
  protected:
-  void SetUp() override {
-    robot_ = robotByName(GetParam());
-    if (!robot_)
-      GTEST_SKIP() << "model '" << GetParam()
-                   << "' not found: set CLEARANCE_SHARED to the shared/ folder";
+  std::optional<testing::TestRobot> lookup(const std::string& name) override {
+    return robotByName(name);
   }
-  std::optional<testing::TestRobot> robot_;
 };
 
 TEST_P(CliOnRobot, ModelJsonFollowsTheContract) {

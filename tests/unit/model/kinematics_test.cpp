@@ -38,21 +38,18 @@ model::RobotDescription loadRobot(const testing::TestRobot& robot, bool floating
   return model::loadUrdf(robot.urdf, options);
 }
 
-std::optional<testing::TestRobot> robotByName(const std::string& name) {
-  return testing::testRobot(name);
-}
-
 /// World-aligned angular displacement taking R0 to R1 (log of R1 R0^T).
 Eigen::Vector3d rotationDifference(const Eigen::Matrix3d& R1, const Eigen::Matrix3d& R0) {
   const Eigen::AngleAxisd aa(R1 * R0.transpose());
   return aa.angle() * aa.axis();
 }
 
-/// The 6 x nv Jacobian of every link by central differences through integrate().
-std::vector<Eigen::MatrixXd> finiteDifferenceJacobians(const Model& m, const Eigen::VectorXd& q) {
-  std::vector<Eigen::MatrixXd> J(m.nlinks(), Eigen::MatrixXd::Zero(6, m.nv));
+/// Calls visit(c, plus, minus) with the kinematics at q ⊕ (±kFdStep e_c) for every column c of v:
+/// the central differences of anything computed from Data.
+template <class Visit>
+void forEachPerturbation(const Model& m, const Eigen::VectorXd& q, Visit&& visit) {
   Data plus(m), minus(m);
-  Eigen::VectorXd qp(m.nq), qm(m.nq), dv = Eigen::VectorXd::Zero(m.nv);
+  Eigen::VectorXd qp(m.nq), qm(m.nq), dv(m.nv);
   for (int c = 0; c < m.nv; ++c) {
     dv.setZero();
     dv[c] = 1.0;
@@ -60,25 +57,24 @@ std::vector<Eigen::MatrixXd> finiteDifferenceJacobians(const Model& m, const Eig
     model::integrate(m, q, dv, -kFdStep, qm);
     model::forwardKinematics(m, plus, qp);
     model::forwardKinematics(m, minus, qm);
+    visit(c, plus, minus);
+  }
+}
+
+/// The 6 x nv Jacobian of every link by central differences through integrate().
+std::vector<Eigen::MatrixXd> finiteDifferenceJacobians(const Model& m, const Eigen::VectorXd& q) {
+  std::vector<Eigen::MatrixXd> J(m.nlinks(), Eigen::MatrixXd::Zero(6, m.nv));
+  forEachPerturbation(m, q, [&](int c, const Data& plus, const Data& minus) {
     for (int l = 0; l < m.nlinks(); ++l) {
       J[l].col(c).head<3>() = (plus.link_position[l] - minus.link_position[l]) / (2 * kFdStep);
       J[l].col(c).tail<3>() =
           rotationDifference(plus.link_rotation[l], minus.link_rotation[l]) / (2 * kFdStep);
     }
-  }
+  });
   return J;
 }
 
-class KinematicsOnRobot : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    robot_ = robotByName(GetParam());
-    if (!robot_)
-      GTEST_SKIP() << "model '" << GetParam()
-                   << "' not found: set CLEARANCE_SHARED to the shared/ folder";
-  }
-  std::optional<testing::TestRobot> robot_;
-};
+using KinematicsOnRobot = testing::RobotParamTest;
 
 TEST_P(KinematicsOnRobot, FixedBaseMatchesKdl) {
   const model::RobotDescription desc = loadRobot(*robot_, false);
@@ -175,9 +171,9 @@ TEST_P(KinematicsOnRobot, JacobiansMatchFiniteDifferencesThroughIntegration) {
 TEST_P(KinematicsOnRobot, PointAndCenterOfMassJacobiansMatchFiniteDifferences) {
   const model::RobotDescription desc = loadRobot(*robot_, true);
   const Model& m = desc.model;
-  Data data(m), plus(m), minus(m);
+  Data data(m);
   Eigen::MatrixXd Jp(3, m.nv), Jc(3, m.nv);
-  Eigen::VectorXd qp(m.nq), qm(m.nq), dv(m.nv), g(m.nv);
+  Eigen::VectorXd g(m.nv);
   const Eigen::Vector3d local(0.03, -0.02, 0.05);  // a point fixed in the last link
   const Eigen::Vector3d n = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
   const int link = m.nlinks() - 1;
@@ -190,20 +186,14 @@ TEST_P(KinematicsOnRobot, PointAndCenterOfMassJacobiansMatchFiniteDifferences) {
     g.setZero();
     model::addProjectedPointJacobian(m, data, link, p, n, 2.0, g);
     EXPECT_LT((g - 2.0 * Jp.transpose() * n).cwiseAbs().maxCoeff(), 1e-12);
-    for (int c = 0; c < m.nv; ++c) {
-      dv.setZero();
-      dv[c] = 1.0;
-      model::integrate(m, q, dv, kFdStep, qp);
-      model::integrate(m, q, dv, -kFdStep, qm);
-      model::forwardKinematics(m, plus, qp);
-      model::forwardKinematics(m, minus, qm);
+    forEachPerturbation(m, q, [&](int c, const Data& plus, const Data& minus) {
       const Eigen::Vector3d pp = plus.link_position[link] + plus.link_rotation[link] * local;
       const Eigen::Vector3d pm = minus.link_position[link] + minus.link_rotation[link] * local;
       EXPECT_LT(((pp - pm) / (2 * kFdStep) - Jp.col(c)).cwiseAbs().maxCoeff(), kFdTolerance);
       const Eigen::Vector3d dc =
           (model::centerOfMass(m, plus) - model::centerOfMass(m, minus)) / (2 * kFdStep);
       EXPECT_LT((dc - Jc.col(c)).cwiseAbs().maxCoeff(), kFdTolerance);
-    }
+    });
   }
 }
 
