@@ -1,3 +1,6 @@
 add_subdirectory(geometry)
 add_subdirectory(model)
+add_subdirectory(config)
 add_subdirectory(proximity)
+add_subdirectory(control)
+add_subdirectory(sequencer)

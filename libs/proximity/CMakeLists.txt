@@ -4,6 +4,4 @@ add_library(clearance_proximity ${CLEARANCE_PROXIMITY_SOURCES})
 add_library(clearance::proximity ALIAS clearance_proximity)
 target_include_directories(clearance_proximity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(clearance_proximity PUBLIC clearance_model clearance_geometry Eigen3::Eigen
-  PRIVATE yaml-cpp PkgConfig::TINYXML2 clearance_warnings)
-# ${CLEARANCE_SHARED} in deployment files falls back to ../shared beside the checkout.
-target_compile_definitions(clearance_proximity PRIVATE CLEARANCE_DEFAULT_SHARED="${CLEARANCE_DEFAULT_SHARED}")
+  clearance_config PRIVATE PkgConfig::TINYXML2 clearance_warnings)

@@ -1,6 +1,6 @@
 #include "robot_args.hpp"
 
-#include "clearance/proximity/deployment_config.hpp"
+#include "clearance/proximity/config_types.hpp"
 
 #include <cmath>
 #include <iostream>
@@ -12,7 +12,7 @@ model::RobotDescription loadRobotFromArgs(const Args& args, bool load_geometry) 
   std::string urdf;
   if (const auto config = args.get("config")) {
     if (args.get("urdf")) throw UsageError("give --urdf or --config, not both");
-    const proximity::DeploymentConfig deployment = proximity::loadDeploymentConfig(*config);
+    const proximity::DeploymentConfig deployment = clearance::config::loadDeploymentConfig(*config);
     urdf = deployment.robot.urdf;
     for (const auto& [name, dir] : deployment.robot.package_paths)
       options.package_paths.add(name, dir);

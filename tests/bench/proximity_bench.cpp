@@ -247,7 +247,7 @@ void runCycle(benchmark::State& state, const std::string& deployment) {
     return;
   }
   const auto setup = proximity::buildProximitySetup(
-      proximity::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/" + deployment));
+      clearance::config::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/" + deployment));
   const auto& m = setup.robot.model;
   const auto path = jointPath(m, 2000);
   model::Data kin(m);

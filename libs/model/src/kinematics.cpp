@@ -328,6 +328,31 @@ void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
   }
 }
 
+void difference(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q0,
+                const Eigen::Ref<const Eigen::VectorXd>& q1, Eigen::Ref<Eigen::VectorXd> v) noexcept {
+  for (const Joint& j : model.joints) {
+    if (j.q_index < 0) continue;
+    if (j.type != JointType::Floating) {
+      v[j.v_index] = q1[j.q_index] - q0[j.q_index];
+      continue;
+    }
+    // Free-flyer: the base-frame twist whose exponential takes T0 to T1, log(T0⁻¹ T1), so that
+    // integrate(q0, difference(q0, q1), 1) == q1.
+    const int k = j.q_index;
+    const Eigen::Quaterniond quat0 =
+        Eigen::Quaterniond(q0[k + 6], q0[k + 3], q0[k + 4], q0[k + 5]).normalized();
+    const Eigen::Quaterniond quat1 =
+        Eigen::Quaterniond(q1[k + 6], q1[k + 3], q1[k + 4], q1[k + 5]).normalized();
+    const Eigen::Matrix3d R0 = quat0.toRotationMatrix();
+    const Eigen::AngleAxisd relative(R0.transpose() * quat1.toRotationMatrix());
+    const Eigen::Vector3d w = relative.angle() * relative.axis();
+    Eigen::Matrix3d dR, V;
+    so3ExpAndV(w, dR, V);
+    v.segment<3>(j.v_index) = V.inverse() * (R0.transpose() * (q1.segment<3>(k) - q0.segment<3>(k)));
+    v.segment<3>(j.v_index + 3) = w;
+  }
+}
+
 Eigen::VectorXd randomConfiguration(const Model& model, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

@@ -23,6 +23,7 @@ int ProximityModel::bodyIndex(const std::string& link) const {
 ProximityData::ProximityData(const ProximityModel& model)
     : body_pose(model.bodies().size(), Eigen::Isometry3d::Identity()),
       self_pairs(model.pairs().pairs.size()),
+      always_exact(model.pairs().pairs.size(), 0),
       obstacle_pairs(static_cast<size_t>(model.maxObstacles()) * model.bodies().size()),
       self_caches(model.pairs().pairs.size()),
       obstacle_caches(static_cast<size_t>(model.maxObstacles()) * model.bodies().size()),
@@ -50,11 +51,14 @@ inline double boundDistance(const geometry::BoundingSphere& a, const Eigen::Isom
 void evaluatePair(const ProximityModel& model, const model::Model& robot, const model::Data& kin,
                   const geometry::ConvexShape& a, const Eigen::Isometry3d& pose_a, int link_a,
                   const geometry::ConvexShape& b, const Eigen::Isometry3d& pose_b, int link_b,
-                  geometry::DistanceCache& cache, PairResult& out, ProximityData& data) {
+                  geometry::DistanceCache& cache, PairResult& out, ProximityData& data,
+                  bool always_exact) {
   const ProximitySettings& s = model.settings();
   // A pair is monitored up to the monitoring distance, and never culled inside its own
-  // activation distance (an obstacle's may exceed the monitoring distance).
-  const double monitored = std::max(s.monitoring_distance, out.activation_distance);
+  // activation distance (an obstacle's may exceed the monitoring distance). A pair a task names
+  // (eq. 19) is never culled.
+  const double monitored = always_exact ? std::numeric_limits<double>::infinity()
+                                        : std::max(s.monitoring_distance, out.activation_distance);
   auto reportFar = [&](double lower_bound) {
     if (out.exact) out.gradient.setZero();
     out.exact = false;
@@ -114,7 +118,8 @@ void computeProximity(const ProximityModel& model, const model::Model& robot,
     const CollisionBody& a = bodies[out.body_a];
     const CollisionBody& b = bodies[out.body_b];
     evaluatePair(model, robot, kin, *a.volume, data.body_pose[out.body_a], a.link_index, *b.volume,
-                 data.body_pose[out.body_b], b.link_index, data.self_caches[k], out, data);
+                 data.body_pose[out.body_b], b.link_index, data.self_caches[k], out, data,
+                 data.always_exact[k] != 0);
     if (out.distance < data.min_distance) data.min_distance = out.distance;
   }
 
@@ -147,7 +152,7 @@ void computeProximity(const ProximityModel& model, const model::Model& robot,
       out.obstacle = slot;
       out.activation_distance = o->activation_distance;
       evaluatePair(model, robot, kin, *bodies[i].volume, data.body_pose[i], bodies[i].link_index,
-                   *o->shape, pose_o, o->link, cache, out, data);
+                   *o->shape, pose_o, o->link, cache, out, data, false);
       if (out.distance < data.min_distance) data.min_distance = out.distance;
     }
   }

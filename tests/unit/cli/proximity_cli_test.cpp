@@ -27,7 +27,7 @@ json runJson(const std::string& args) {
 TEST(PairsCli, ListsCheckedAndExcludedPairsWithReasons) {
   const json out = runJson("pairs --config " + humanoidDeployment() + " --json");
   const auto setup =
-      proximity::buildProximitySetup(proximity::loadDeploymentConfig(humanoidDeployment()));
+      proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(humanoidDeployment()));
   const auto& pm = *setup.proximity;
   ASSERT_EQ(out.at("pairs").size(), pm.pairs().pairs.size());
   EXPECT_EQ(out.at("count").get<size_t>(), pm.pairs().pairs.size());
@@ -44,7 +44,7 @@ TEST(PairsCli, ListsCheckedAndExcludedPairsWithReasons) {
 
 TEST(ProximityCli, EveryPairHasTheContractKeysAndMatchesTheLibrary) {
   const auto setup =
-      proximity::buildProximitySetup(proximity::loadDeploymentConfig(humanoidDeployment()));
+      proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(humanoidDeployment()));
   const auto& m = setup.robot.model;
   const Eigen::VectorXd q = model::randomConfiguration(m, 5);
   std::string q_text;

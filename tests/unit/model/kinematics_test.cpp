@@ -197,6 +197,40 @@ TEST_P(KinematicsOnRobot, PointAndCenterOfMassJacobiansMatchFiniteDifferences) {
   }
 }
 
+// difference() is integrate()'s inverse: q0 ⊕ (q1 ⊖ q0) = q1 (the link poses agree), and
+// (q0 ⊕ v) ⊖ q0 = v, for large and small steps and base rotations near π.
+TEST_P(KinematicsOnRobot, DifferenceInvertsIntegrate) {
+  const model::RobotDescription desc = loadRobot(*robot_, true);
+  const Model& m = desc.model;
+  Data d1(m), d2(m);
+  Eigen::VectorXd v(m.nv), back(m.nv), q2(m.nq);
+  double worst_pose = 0, worst_v = 0;
+  for (int k = 0; k < kConfigurations; ++k) {
+    const Eigen::VectorXd q0 = model::randomConfiguration(m, 5000 + k);
+    const Eigen::VectorXd q1 = model::randomConfiguration(m, 7000 + k);
+    model::difference(m, q0, q1, v);
+    model::integrate(m, q0, v, 1.0, q2);
+    model::forwardKinematics(m, d1, q1);
+    model::forwardKinematics(m, d2, q2);
+    for (int l = 0; l < m.nlinks(); ++l)
+      worst_pose = std::max({worst_pose, (d1.link_position[l] - d2.link_position[l]).norm(),
+                             (d1.link_rotation[l] - d2.link_rotation[l]).cwiseAbs().maxCoeff()});
+    for (const double scale : {1e-6, 0.3}) {
+      Eigen::VectorXd step = scale * Eigen::VectorXd::Random(m.nv);
+      model::integrate(m, q0, step, 1.0, q2);
+      model::difference(m, q0, q2, back);
+      worst_v = std::max(worst_v, (back - step).cwiseAbs().maxCoeff());
+    }
+  }
+  std::cout << "[ difference ] " << GetParam() << ": worst pose " << worst_pose << ", worst v "
+            << worst_v << "\n";
+  EXPECT_LT(worst_pose, 1e-9);
+  EXPECT_LT(worst_v, 1e-9);
+  // Same configuration: exactly zero, so a posture task at its target has no error.
+  model::difference(m, m.neutralConfiguration(), m.neutralConfiguration(), v);
+  EXPECT_EQ(v.cwiseAbs().maxCoeff(), 0.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, KinematicsOnRobot,
                          ::testing::Values("humanoid", "jvrc1", "talos", "panda", "ur5"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });

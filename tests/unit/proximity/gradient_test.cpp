@@ -57,7 +57,7 @@ TEST_P(GradientOnJvrc, MatchesCentralFiniteDifferences) {
                                    "proximity:\n  cache: none\n  monitoring_distance: 10\n  "
                                    "activation_distance: 0.01\n  pairs:\n    mode: all\n",
                                "grad");
-  auto setup = proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
+  auto setup = proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(path));
   const model::Model& m = setup.robot.model;
   proximity::ProximitySettings settings;
   settings.monitoring_distance = 10.0;

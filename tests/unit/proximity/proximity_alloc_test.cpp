@@ -19,7 +19,7 @@ TEST(ProximityAllocations, NoneInTheCycle) {
       "    - {name: tray, shape: box, size: [0.2, 0.2, 0.02], frame: r_gripper_link, pose: [0, 0, "
       "0.1]}\n";
   auto setup = proximity::buildProximitySetup(
-      proximity::loadDeploymentConfig(testing::writeDeployment(yaml, "alloc")));
+      clearance::config::loadDeploymentConfig(testing::writeDeployment(yaml, "alloc")));
   const auto& m = setup.robot.model;
   proximity::ProximityData data(*setup.proximity);
   model::Data kin(m);

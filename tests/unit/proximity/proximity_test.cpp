@@ -27,7 +27,7 @@ std::string jvrcPaperConfig() {
 TEST(PairSet, PaperLikeJvrcSetIsAboutTheSizeOfThePapers) {
   REQUIRE_JVRC();
   const auto setup =
-      proximity::buildProximitySetup(proximity::loadDeploymentConfig(jvrcPaperConfig()));
+      proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(jvrcPaperConfig()));
   EXPECT_EQ(setup.proximity->bodies().size(), 35u);
   const size_t n = setup.proximity->pairs().pairs.size();
   EXPECT_GE(n, 100u);
@@ -39,7 +39,7 @@ TEST(PairSet, AdjacencyCountsThroughLinksWithoutGeometry) {
   const auto path = testing::writeDeployment(
       testing::jvrcRobotSection(true) + "proximity:\n  cache: none\n  pairs:\n    mode: all\n",
       "adj");
-  const auto setup = proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
+  const auto setup = proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(path));
   const auto& pm = *setup.proximity;
   const int pelvis = pm.bodyIndex("PELVIS_S"), hip_r = pm.bodyIndex("R_HIP_R_S"),
             knee = pm.bodyIndex("R_KNEE_S");
@@ -68,7 +68,7 @@ TEST(PairSet, SrdfDisablesItsPairs) {
       panda->package_dir +
       "\nproximity:\n  cache: none\n  pairs:\n    mode: srdf\n    srdf: " + *srdf + "\n";
   const auto setup = proximity::buildProximitySetup(
-      proximity::loadDeploymentConfig(testing::writeDeployment(yaml, "srdf")));
+      clearance::config::loadDeploymentConfig(testing::writeDeployment(yaml, "srdf")));
   int by_srdf = 0;
   for (const auto& e : setup.proximity->pairs().excluded)
     by_srdf += e.reason.find("SRDF") != std::string::npos;
@@ -81,8 +81,8 @@ TEST(PairSet, AutomaticIsDeterministicAndDropsNeverClosePairs) {
       "robot:\n  urdf: " + testing::defaultHumanoid().urdf +
       "\nproximity:\n  cache: none\n  pairs:\n    mode: automatic\n    samples: 200\n    seed: 3\n";
   const auto path = testing::writeDeployment(yaml, "auto");
-  const auto a = proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
-  const auto b = proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
+  const auto a = proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(path));
+  const auto b = proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(path));
   ASSERT_EQ(a.proximity->pairs().pairs.size(), b.proximity->pairs().pairs.size());
   for (size_t k = 0; k < a.proximity->pairs().pairs.size(); ++k) {
     EXPECT_EQ(a.proximity->pairs().pairs[k].a, b.proximity->pairs().pairs[k].a);
@@ -96,7 +96,7 @@ TEST(PairSet, AutomaticIsDeterministicAndDropsNeverClosePairs) {
 
 TEST(ProximityCycle, BroadPhaseBoundsAreLowerBoundsAndObstaclesMove) {
   REQUIRE_JVRC();
-  auto setup = proximity::buildProximitySetup(proximity::loadDeploymentConfig(jvrcPaperConfig()));
+  auto setup = proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(jvrcPaperConfig()));
   const auto& m = setup.robot.model;
   const auto& pm = *setup.proximity;
   // The same pairs with no culling give the exact distances.
@@ -149,7 +149,7 @@ TEST(StpBvCache, SecondStartReadsEveryBodyBack) {
   const std::string cache = testing::makeTempDir("cache");
   const auto path = testing::writeDeployment(
       testing::jvrcRobotSection(false) + "proximity:\n  cache: " + cache + "\n", "cache");
-  const auto config = proximity::loadDeploymentConfig(path);
+  const auto config = clearance::config::loadDeploymentConfig(path);
   const auto first = proximity::buildProximitySetup(config);
   EXPECT_EQ(first.build_stats.built, 35);
   const auto start = std::chrono::steady_clock::now();
@@ -179,7 +179,7 @@ TEST(StpBvCache, SecondStartReadsEveryBodyBack) {
 void expectConfigError(const std::string& yaml, const std::vector<std::string>& fragments) {
   const auto path = testing::writeDeployment(yaml, "bad");
   try {
-    proximity::buildProximitySetup(proximity::loadDeploymentConfig(path));
+    proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(path));
     ADD_FAILURE() << "expected an error for:\n" << yaml;
   } catch (const std::invalid_argument& e) {
     for (const auto& f : fragments)
@@ -221,7 +221,7 @@ TEST(DeploymentConfig, BadInputIsRefusedByName) {
   expectConfigError(robot + "proximity:\n  overrides:\n    nolink: {R: 2}\n",
                     {"proximity.overrides.nolink"});
   try {
-    proximity::loadDeploymentConfig("/nonexistent/deploy.yaml");
+    clearance::config::loadDeploymentConfig("/nonexistent/deploy.yaml");
     ADD_FAILURE();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/deploy.yaml"), std::string::npos);
@@ -238,7 +238,7 @@ TEST(DeploymentConfig, PathsResolveFromTheFileAndSharedVariable) {
   EXPECT_THROW(proximity::resolveConfigPath("${CLEARANCE_NO_SUCH_VARIABLE_X}/a", "/"), ConfigError);
   // The shipped deployments load (the default humanoid needs nothing outside the repository).
   EXPECT_NO_THROW(
-      proximity::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/humanoid.yaml"));
+      clearance::config::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/humanoid.yaml"));
 }
 
 }  // namespace
@@ -260,7 +260,7 @@ TEST(DeploymentConfig, TheReadmeExampleLoads) {
   ASSERT_NE(cache, std::string::npos);
   yaml.replace(cache, std::string("~/.cache/clearance/stpbv").size(), "none");
   const auto setup = proximity::buildProximitySetup(
-      proximity::loadDeploymentConfig(testing::writeDeployment(yaml, "readme")));
+      clearance::config::loadDeploymentConfig(testing::writeDeployment(yaml, "readme")));
   EXPECT_GT(setup.proximity->pairs().pairs.size(), 0u);
   EXPECT_EQ(setup.obstacles->size(), 2);
 }

@@ -61,6 +61,12 @@ void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                const Eigen::Ref<const Eigen::VectorXd>& v, double dt,
                Eigen::Ref<Eigen::VectorXd> q_next) noexcept;
 
+/// The tangent vector v (size nv) with integrate(q0, v, 1) == q1: q1 ⊖ q0. Joints subtract; the
+/// free-flyer takes SE(3)'s logarithm of T0⁻¹ T1 (a base-frame twist, Pinocchio's difference).
+/// Posture errors and the controller's first-order correction of old proximity frames use it.
+void difference(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q0,
+                const Eigen::Ref<const Eigen::VectorXd>& q1, Eigen::Ref<Eigen::VectorXd> v) noexcept;
+
 /// A uniformly random configuration within the joint limits (continuous joints in [-pi, pi], the
 /// free-flyer at a random pose in a 1 m cube with a random orientation), from `seed`.
 Eigen::VectorXd randomConfiguration(const Model& model, unsigned seed);

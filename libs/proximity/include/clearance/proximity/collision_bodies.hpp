@@ -10,7 +10,7 @@
 #include "clearance/geometry/stpbv.hpp"
 #include "clearance/geometry/stpbv_builder.hpp"
 #include "clearance/model/urdf_loader.hpp"
-#include "clearance/proximity/deployment_config.hpp"
+#include "clearance/proximity/config_types.hpp"
 
 namespace clearance::proximity {
 

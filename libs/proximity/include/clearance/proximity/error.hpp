@@ -1,15 +1,10 @@
 #pragma once
 
-#include <stdexcept>
+#include "clearance/config/error.hpp"
 
 namespace clearance::proximity {
 
-/// Bad proximity configuration (a deployment file, a pair list, an obstacle): the message names
-/// the file, key and value and what was expected. Derives from std::invalid_argument so tools
-/// report it as bad input (exit code 2).
-class ConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+/// Proximity reports bad configuration with the configuration library's error type.
+using ConfigError = config::ConfigError;
 
 }  // namespace clearance::proximity

@@ -12,7 +12,7 @@
 
 #include "clearance/geometry/convex_shape.hpp"
 #include "clearance/model/model.hpp"
-#include "clearance/proximity/deployment_config.hpp"
+#include "clearance/proximity/config_types.hpp"
 
 namespace clearance::proximity {
 

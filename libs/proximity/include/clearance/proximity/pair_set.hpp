@@ -8,7 +8,7 @@
 
 #include "clearance/model/urdf_loader.hpp"
 #include "clearance/proximity/collision_bodies.hpp"
-#include "clearance/proximity/deployment_config.hpp"
+#include "clearance/proximity/config_types.hpp"
 
 namespace clearance::proximity {
 

@@ -68,6 +68,9 @@ struct ProximityData {
 
   std::vector<Eigen::Isometry3d> body_pose;  ///< link frames of the bodies, world
   std::vector<PairResult> self_pairs;        ///< one per ProximityModel::pairs() entry
+  /// Per self pair: never culled by the broad phase (pairs a task names, eq. 19). Set between
+  /// cycles; all zero when built.
+  std::vector<char> always_exact;
   /// Body-obstacle pairs: the first `obstacle_pair_count` entries are this cycle's.
   std::vector<PairResult> obstacle_pairs;
   int obstacle_pair_count = 0;

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "clearance/proximity/deployment_config.hpp"
+#include "clearance/proximity/config_types.hpp"
 #include "clearance/proximity/proximity_engine.hpp"
 
 namespace clearance::proximity {

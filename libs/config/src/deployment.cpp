@@ -1,4 +1,4 @@
-#include "clearance/proximity/deployment_config.hpp"
+#include "clearance/config/deployment.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,125 +9,17 @@
 #include <set>
 #include <sstream>
 
-#include "clearance/proximity/error.hpp"
+#include "clearance/config/error.hpp"
+#include "clearance/config/yaml_reader.hpp"
 
-namespace clearance::proximity {
+namespace clearance::config {
 namespace fs = std::filesystem;
 
 namespace {
 
-/// Reads one YAML file, reporting problems as "FILE:LINE: KEY: ...".
-class Reader {
- public:
-  explicit Reader(std::string path)
-      : path_(std::move(path)), dir_(fs::absolute(path_).parent_path().string()) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
-                         const std::string& what) const {
-    std::ostringstream msg;
-    msg << path_;
-    if (node.IsDefined() && node.Mark().line >= 0) msg << ":" << node.Mark().line + 1;
-    msg << ": " << key << ": " << what;
-    throw ConfigError(msg.str());
-  }
-
-  void onlyKeys(const YAML::Node& map, const std::string& section,
-                const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(map, section, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed)
-          list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, section + "." + key, "unknown key; expected one of " + list);
-      }
-    }
-  }
-
-  double number(const YAML::Node& node, const std::string& key) const {
-    try {
-      const double v = node.as<double>();
-      if (!std::isfinite(v)) fail(node, key, "expected a finite number");
-      return v;
-    } catch (const YAML::Exception&) {
-      fail(node, key, "expected a number, got '" + scalarText(node) + "'");
-    }
-  }
-
-  double positive(const YAML::Node& node, const std::string& key, const std::string& unit) const {
-    const double v = number(node, key);
-    if (!(v > 0))
-      fail(node, key, "expected a positive number (" + unit + "), got " + scalarText(node));
-    return v;
-  }
-
-  double nonNegative(const YAML::Node& node, const std::string& key) const {
-    const double v = number(node, key);
-    if (v < 0) fail(node, key, "expected a number >= 0 (m), got " + scalarText(node));
-    return v;
-  }
-
-  /// An integer in [lo, hi]; "0.5" or "1e20" are refused, not truncated.
-  long long integer(const YAML::Node& node, const std::string& key, long long lo,
-                    long long hi) const {
-    long long v = 0;
-    try {
-      v = node.as<long long>();
-    } catch (const YAML::Exception&) {
-      fail(node, key, "expected an integer, got '" + scalarText(node) + "'");
-    }
-    if (v < lo || v > hi)
-      fail(node, key,
-           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-               scalarText(node));
-    return v;
-  }
-
-  std::string text(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node, key, "expected a string");
-    return node.as<std::string>();
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& key) const {
-    try {
-      return node.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(node, key, "expected true or false, got '" + scalarText(node) + "'");
-    }
-  }
-
-  std::string pathValue(const YAML::Node& node, const std::string& key) const {
-    return resolveConfigPath(text(node, key), dir_);
-  }
-
-  PairPattern pattern(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() != 2)
-      fail(node, key, "expected a pair [A, B] of link names, globs or groups");
-    return {text(node[0], key), text(node[1], key)};
-  }
-
-  Eigen::Vector3d vector3(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() != 3) fail(node, key, "expected [x, y, z]");
-    return {number(node[0], key), number(node[1], key), number(node[2], key)};
-  }
-
-  static std::string scalarText(const YAML::Node& node) {
-    if (node.IsScalar()) return node.Scalar();
-    if (node.IsSequence()) return "a list";
-    if (node.IsMap()) return "a mapping";
-    return "nothing";
-  }
-
-  const std::string& dir() const { return dir_; }
-
- private:
-  std::string path_;
-  std::string dir_;
-};
-
-void readRobot(const Reader& in, const YAML::Node& node, RobotConfig& out) {
-  in.onlyKeys(node, "robot", {"urdf", "package_paths", "floating_base", "reference_posture"});
+void readRobot(const YamlReader& in, const YAML::Node& node, RobotConfig& out) {
+  in.onlyKeys(node, "robot",
+              {"urdf", "package_paths", "floating_base", "reference_posture", "frames"});
   if (!node["urdf"]) in.fail(node, "robot.urdf", "missing; expected the path of the robot's URDF");
   out.urdf = in.pathValue(node["urdf"], "robot.urdf");
   if (const auto p = node["package_paths"]) {
@@ -144,9 +36,55 @@ void readRobot(const Reader& in, const YAML::Node& node, RobotConfig& out) {
       out.reference_posture[kv.first.as<std::string>()] =
           in.number(kv.second, "robot.reference_posture." + kv.first.as<std::string>());
   }
+  if (const auto f = node["frames"]) {
+    if (!f.IsMap()) in.fail(f, "robot.frames", "expected a mapping ROLE: LINK");
+    for (const auto& kv : f)
+      out.frames[kv.first.as<std::string>()] =
+          in.text(kv.second, "robot.frames." + kv.first.as<std::string>());
+  }
 }
 
-Radii readRadii(const Reader& in, const YAML::Node& node, const std::string& key,
+void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& out) {
+  in.onlyKeys(node, "control",
+              {"rate_hz", "lambda", "mu", "kappa", "collision_rows", "damping",
+               "damping_threshold", "max_acceleration", "staleness_states", "stop_ramp",
+               "max_levels", "max_rows", "velocity_limit_scale", "joint_limit_margin",
+               "collision_gain", "transition"});
+  const auto positive = [&](const char* key, double& value, const char* unit) {
+    if (const auto n = node[key]) value = in.positive(n, std::string("control.") + key, unit);
+  };
+  positive("rate_hz", out.rate_hz, "Hz");
+  positive("lambda", out.lambda, "1/s");
+  positive("mu", out.mu, "1/s");
+  positive("collision_gain", out.collision_gain, "1/s");
+  positive("max_acceleration", out.max_acceleration, "rad/s^2");
+  positive("stop_ramp", out.stop_ramp, "s");
+  positive("velocity_limit_scale", out.velocity_limit_scale, "fraction of the URDF limits");
+  positive("damping", out.damping, "damping factor");
+  positive("damping_threshold", out.damping_threshold, "singular value");
+  if (const auto n = node["kappa"]) out.kappa = in.nonNegative(n, "control.kappa");
+  if (const auto n = node["joint_limit_margin"]) {
+    out.joint_limit_margin = in.nonNegative(n, "control.joint_limit_margin");
+    if (out.joint_limit_margin >= 0.5)
+      in.fail(n, "control.joint_limit_margin", "expected a fraction of the range below 0.5");
+  }
+  if (const auto n = node["collision_rows"])
+    out.collision_rows = static_cast<int>(in.integer(n, "control.collision_rows", 1, 64));
+  if (const auto n = node["staleness_states"])
+    out.staleness_states = static_cast<int>(in.integer(n, "control.staleness_states", 3, 1000));
+  if (const auto n = node["max_levels"])
+    out.max_levels = static_cast<int>(in.integer(n, "control.max_levels", 1, 64));
+  if (const auto n = node["max_rows"])
+    out.max_rows = static_cast<int>(in.integer(n, "control.max_rows", 1, 1024));
+  if (const auto n = node["transition"]) {
+    out.transition = in.text(n, "control.transition");
+    if (out.transition != "task" && out.transition != "joint" && out.transition != "plain")
+      in.fail(n, "control.transition", "'" + out.transition + "'; expected task, joint or plain");
+  }
+  if (out.rate_hz > 100000) in.fail(node["rate_hz"], "control.rate_hz", "expected at most 100 kHz");
+}
+
+Radii readRadii(const YamlReader& in, const YAML::Node& node, const std::string& key,
                 const Radii& defaults) {
   in.onlyKeys(node, key, {"r", "R"});
   Radii radii = defaults;
@@ -159,7 +97,7 @@ Radii readRadii(const Reader& in, const YAML::Node& node, const std::string& key
   return radii;
 }
 
-void readPairs(const Reader& in, const YAML::Node& node, PairsConfig& out) {
+void readPairs(const YamlReader& in, const YAML::Node& node, PairsConfig& out) {
   in.onlyKeys(node, "proximity.pairs",
               {"mode", "groups", "include", "exclude", "srdf", "samples", "seed", "activation"});
   if (const auto m = node["mode"]) {
@@ -218,7 +156,7 @@ void readPairs(const Reader& in, const YAML::Node& node, PairsConfig& out) {
   }
 }
 
-ObstacleConfig readObstacle(const Reader& in, const YAML::Node& node, int index) {
+ObstacleConfig readObstacle(const YamlReader& in, const YAML::Node& node, int index) {
   const std::string key = "proximity.obstacles[" + std::to_string(index) + "]";
   in.onlyKeys(node, key,
               {"name", "shape", "radius", "length", "size", "points", "frame", "pose",
@@ -274,7 +212,7 @@ ObstacleConfig readObstacle(const Reader& in, const YAML::Node& node, int index)
   return o;
 }
 
-void readProximity(const Reader& in, const YAML::Node& node, ProximityConfig& out) {
+void readProximity(const YamlReader& in, const YAML::Node& node, ProximityConfig& out) {
   in.onlyKeys(node, "proximity",
               {"radii", "overrides", "activation_distance", "monitoring_distance", "cache", "pairs",
                "obstacles", "max_obstacles"});
@@ -344,22 +282,20 @@ std::string resolveConfigPath(const std::string& value, const std::string& base_
 }
 
 DeploymentConfig loadDeploymentConfig(const std::string& path) {
-  if (!fs::exists(path)) throw ConfigError("deployment file '" + path + "': no such file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-  }
-  const Reader in(path);
+  const YAML::Node root = YamlReader::loadFile(path, "deployment file");
+  const YamlReader in(path);
   if (!root.IsMap())
     in.fail(root, "(top level)", "expected a mapping with robot: and proximity: sections");
+  // A misspelt section (`controler:`) must not silently fall back to the defaults.
+  in.onlyKeys(root, "", {"robot", "proximity", "control", "scenario"});
   DeploymentConfig config;
   config.path = path;
   if (!root["robot"]) in.fail(root, "robot", "missing section");
   readRobot(in, root["robot"], config.robot);
   if (const auto p = root["proximity"]) readProximity(in, p, config.proximity);
+  if (const auto c = root["control"]) readControl(in, c, config.control);
+  if (const auto s = root["scenario"]) config.scenario = in.pathValue(s, "scenario");
   return config;
 }
 
-}  // namespace clearance::proximity
+}  // namespace clearance::config

@@ -1,7 +1,7 @@
 #pragma once
-// The deployment file (YAML), `robot:` and `proximity:` sections. Later work adds sections; an
-// unknown key inside a known section is refused with its name, so a typo never silently falls
-// back to a default.
+// The deployment file (YAML): `robot:`, `proximity:`, `control:` and `scenario:`. An unknown
+// section, or an unknown key inside a known one, is refused with its name, so a typo never
+// silently falls back to a default.
 //
 // Paths are resolved from the file's own folder; `${CLEARANCE_SHARED}` expands to the shared data
 // folder ($CLEARANCE_SHARED, else ../shared beside the checkout), `${VAR}` to any environment
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace clearance::proximity {
+namespace clearance::config {
 
 struct RobotConfig {
   std::string urdf;                                  ///< absolute path
@@ -22,6 +22,9 @@ struct RobotConfig {
   /// Joint values (by joint name) of the reference posture used to report pairs in contact;
   /// joints not named stay at the neutral configuration.
   std::map<std::string, double> reference_posture;
+  /// Roles (head, right_gripper, left_foot, ...) -> link names, so one scenario file runs on
+  /// every robot.
+  std::map<std::string, std::string> frames;
 };
 
 struct Radii {
@@ -75,10 +78,33 @@ struct ProximityConfig {
   int max_obstacles = 16;
 };
 
+/// The controller's gains and limits (METHOD.md §2-4). Every time constant follows from
+/// rate_hz, the one source of the control period dt = 1 / rate_hz.
+struct ControlConfig {
+  double rate_hz = 200.0;
+  double lambda = 2.0;           ///< default task gain λ of ė* = −λe (1/s)
+  double mu = 10.0;              ///< transition decay μ of eq. 6-7 (1/s)
+  double kappa = 0.5;            ///< joint-limit gradient gain κ of eq. 8
+  double collision_gain = 10.0;  ///< λ of the self-collision task (1/s)
+  int collision_rows = 5;        ///< N_c of the multi-dimensional task (eq. 18)
+  double damping = 0.05;         ///< damping factor used below damping_threshold
+  double damping_threshold = 1e-3;  ///< singular values below this are damped
+  double max_acceleration = 20.0;   ///< q̈_max (rad/s²): the stop ramp's slope
+  int staleness_states = 3;         ///< inputs older than this many states stop the robot
+  double stop_ramp = 0.1;           ///< s; lengthened to ‖q̇_max‖∞ / q̈_max when too short
+  int max_levels = 8;               ///< levels of the stack, fixed when it is built
+  int max_rows = 24;                ///< rows of one level
+  double velocity_limit_scale = 1.0;  ///< of the URDF's velocity limits
+  double joint_limit_margin = 0.05;   ///< activation thresholds, as a fraction of the range
+  std::string transition = "task";    ///< task (eq. 7) | joint (joint-space blend) | plain
+};
+
 struct DeploymentConfig {
   std::string path;  ///< the file it was read from
   RobotConfig robot;
   ProximityConfig proximity;
+  ControlConfig control;
+  std::string scenario;  ///< absolute path of the scenario file; empty when none
 };
 
 /// Reads a deployment file. Throws ConfigError naming the file, key and value on: a missing file,
@@ -91,4 +117,4 @@ std::string sharedDataDirectory();
 /// Expands ${VAR} and ~/ and resolves a relative path against `base_directory`.
 std::string resolveConfigPath(const std::string& value, const std::string& base_directory);
 
-}  // namespace clearance::proximity
+}  // namespace clearance::config

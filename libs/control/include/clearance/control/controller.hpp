@@ -1,0 +1,170 @@
+#pragma once
+// The controller of one robot: the stack of tasks (METHOD.md §2), its transitions, velocity
+// limits and the safety state machine. One control cycle is step(): it allocates nothing, throws
+// nothing and takes no lock. Stack edits (push, remove, update) happen between cycles; the task
+// objects are built off the cycle and moved in.
+//
+// Transitions (eq. 6-7, and the joint-space blend of METHOD.md §2), chosen by Transition:
+// - Task (default): at a push or an update, every task's reference gets the eq. 7 term
+//   e^{−μ(t−τ)}(ė(τ) − ė*(τ)) with ė(τ) = J q̇(τ⁻): task velocities stay continuous and the
+//   priorities hold during the blend. At a removal or reorder (where eq. 7 cannot keep q̇, since
+//   the removed task's share of q̇ has no task left to carry it), the joint-space blend
+//   q̇ = q̇_n + e^{−μ(t−τ)}(q̇(τ⁻) − q̇_n(τ)). Whatever part of q̇(τ⁻) eq. 7 cannot represent at a
+//   push (the null-space share of a changed projector) is carried by the same joint-space term,
+//   measured as the step's priority violation.
+// - Joint: the joint-space blend at every change.
+// - Plain: eq. 4 as is (the comparison run: q̇ jumps at every change).
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "clearance/control/proximity_input.hpp"
+#include "clearance/control/solver.hpp"
+#include "clearance/control/task.hpp"
+#include "clearance/model/data.hpp"
+#include "clearance/model/model.hpp"
+
+namespace clearance::control {
+
+enum class Transition { Task, Joint, Plain };
+enum class SafetyState { Running, Stopping, Holding };
+const char* safetyStateName(SafetyState state);
+
+struct ControllerSettings {
+  double dt = 0.005;                  ///< s, 1 / rate_hz
+  double mu = 10.0;                   ///< transition decay (1/s)
+  double max_acceleration = 20.0;     ///< q̈_max (rad/s²)
+  int staleness_states = 3;           ///< inputs this many states old (or older) are stale
+  double stop_ramp = 0.1;             ///< s
+  int max_levels = 8;
+  int max_rows = 24;
+  int max_tasks = 32;
+  double velocity_limit_scale = 1.0;  ///< of the model's velocity limits
+  Transition transition = Transition::Task;
+  DampingSettings damping;
+};
+
+/// One robot state as the controller reads it.
+struct StateInput {
+  std::uint64_t seq = 0;
+  const Eigen::VectorXd* q = nullptr;  ///< nq
+};
+
+/// Why the controller stopped (the first fault seen).
+enum class Fault { None, StateStale, StateInvalid, ProximityStale, ProximityInvalid, OutputInvalid };
+const char* faultName(Fault fault);
+
+/// What one step did.
+struct StepReport {
+  bool stack_changed = false;     ///< a transition started this step
+  double dq_jump = 0.0;           ///< ‖q̇ − q̇(τ⁻)‖∞ at this step's change
+  double plain_jump = 0.0;        ///< what eq. 4 alone would have jumped
+  double priority_violation = 0.0;  ///< largest ‖J_i · joint-space blend term‖ over the levels
+  bool saturated = false;         ///< q̇ was scaled to the velocity limits
+  double scale = 1.0;
+  Fault fault = Fault::None;
+  SafetyState safety = SafetyState::Running;
+  double solver_time_us = 0.0;
+};
+
+class Controller {
+ public:
+  /// `pair_capacity`: the number of pair keys of the proximity frames (keys are below it).
+  Controller(const model::Model& model, ControllerSettings settings, int pair_capacity,
+             std::unique_ptr<StackSolver> solver = nullptr);
+
+  // --- Stack edits, between cycles. ---
+  /// Pushes a task at `level` (0 = highest; tasks of equal level share it, in push order).
+  /// Throws std::invalid_argument when the name is taken, the stack is full, or the level would
+  /// exceed max_rows.
+  void push(std::unique_ptr<Task> task, int level);
+  /// Removes a task; false when there is none of that name.
+  bool remove(const std::string& name);
+  /// Moves a task to another level (a reorder).
+  bool setLevel(const std::string& name, int level);
+  /// Declares that a task's target or gain changed (eq. 7 transition at the next step).
+  void notifyUpdate();
+  Task* find(const std::string& name) const;
+  int level(const std::string& name) const;
+  int taskCount() const { return static_cast<int>(entries_.size()); }
+  const Task& task(int i) const { return *entries_[static_cast<std::size_t>(i)].task; }
+  int taskLevel(int i) const { return entries_[static_cast<std::size_t>(i)].level; }
+
+  // --- The cycle. ---
+  /// Computes the joint velocity command from the latest state and proximity frame.
+  const Eigen::VectorXd& step(const StateInput& state, const ProximityInput& proximity) noexcept;
+
+  const Eigen::VectorXd& command() const { return command_; }
+  const StepReport& report() const { return report_; }
+  SafetyState safety() const { return safety_; }
+  double time() const { return time_; }
+  double stopRamp() const { return stop_ramp_; }  ///< effective, lengthened when needed
+  long long saturations() const { return saturations_; }
+  long long limitedSteps() const { return limited_steps_; }  ///< always 0: nothing clips q̇'s steps
+  const model::Model& model() const { return model_; }
+  const model::Data& kinematics() const { return kinematics_; }
+  const SolveReport& solveReport() const { return solve_report_; }
+  const ControllerSettings& settings() const { return settings_; }
+  /// The distance samples corrected to the current state (first order), of the last step.
+  const std::vector<DistanceSample>& correctedSamples() const { return corrected_; }
+  int correctedCount() const { return corrected_count_; }
+  /// Bad input of the last fault, for status messages.
+  Fault lastFault() const { return last_fault_; }
+
+ private:
+  struct Entry {
+    std::unique_ptr<Task> task;
+    int level = 0;
+  };
+  enum class Change { None, Update, Remove };
+
+  Fault checkInputs(const StateInput& state, const ProximityInput& proximity) noexcept;
+  void correctSamples(const ProximityInput& proximity, const Eigen::VectorXd& q) noexcept;
+  void assemble(double decay) noexcept;
+  void rampDown() noexcept;
+  void markChange(Change change);
+
+  const model::Model& model_;
+  ControllerSettings settings_;
+  int pair_capacity_;
+  std::unique_ptr<StackSolver> solver_;
+  model::Data kinematics_;
+  std::vector<Entry> entries_;
+  LevelStack stack_;
+  SolveReport solve_report_;
+  Eigen::VectorXd velocity_limit_;
+
+  // Transition state.
+  Change pending_ = Change::None;
+  double blend_start_ = 0.0;
+  std::vector<Eigen::VectorXd> offsets_;  ///< eq. 7 term per entry (max rows each)
+  Eigen::VectorXd joint_blend_;           ///< q̇(τ⁻) − q̇ at τ, joint-space part
+  bool blending_ = false;
+
+  // History for the first-order correction of older proximity frames.
+  std::vector<std::uint64_t> history_seq_;
+  std::vector<Eigen::VectorXd> history_q_;
+  std::vector<DistanceSample> corrected_;
+  int corrected_count_ = 0;
+  Eigen::VectorXd dq_, q_current_;
+
+  // Safety.
+  SafetyState safety_ = SafetyState::Running;
+  Fault last_fault_ = Fault::None;
+  Eigen::VectorXd ramp_from_;
+  double ramp_start_ = 0.0;
+  double stop_ramp_ = 0.1;
+  std::uint64_t last_state_seq_ = 0;
+  int state_unchanged_ = 0;
+  bool have_state_ = false;
+
+  Eigen::VectorXd command_, previous_, nominal_, scratch_;
+  StepReport report_;
+  double time_ = 0.0;
+  long long saturations_ = 0, limited_steps_ = 0;
+};
+
+}  // namespace clearance::control

@@ -1,0 +1,80 @@
+#pragma once
+// The hierarchical solver behind an interface, so that a second solver (the inequality HQP of a
+// later issue) can replace the projection scheme without touching tasks or the controller.
+//
+// A LevelStack holds, for each priority level (index 0 = highest), the stacked Jacobian rows and
+// references of its tasks, in buffers sized once for max_levels x max_rows x nv.
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <vector>
+
+namespace clearance::control {
+
+struct LevelStack {
+  LevelStack(int max_levels, int max_rows, int nv);
+
+  struct Level {
+    Eigen::MatrixXd J;  ///< max_rows x nv; the first `rows` rows are used
+    Eigen::VectorXd r;  ///< max_rows; the reference task velocities of those rows
+    int rows = 0;
+  };
+  std::vector<Level> levels;  ///< max_levels; the first `count` are used
+  int count = 0;
+  int nv = 0;
+  int max_rows = 0;
+};
+
+/// What one solve saw, per level (for status, figures and tests).
+struct SolveReport {
+  explicit SolveReport(int max_levels = 0)
+      : min_singular(max_levels, 0.0), damped(max_levels, false), rank(max_levels, 0) {}
+  std::vector<double> min_singular;  ///< smallest nonzero singular value of J_i P_{i-1}
+  std::vector<bool> damped;          ///< a singular value fell below the damping threshold
+  std::vector<int> rank;             ///< singular values above the rank tolerance
+};
+
+class StackSolver {
+ public:
+  virtual ~StackSolver() = default;
+  /// q̇ from the stack. Allocates nothing, throws nothing; qdot has size nv.
+  virtual void solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
+                     SolveReport& report) noexcept = 0;
+  /// P^A_n, the projector onto the null space of the whole stack after the last solve (eq. 5).
+  virtual const Eigen::MatrixXd& nullSpaceProjector() const = 0;
+};
+
+struct DampingSettings {
+  /// Singular values below `threshold` are damped: σ/(σ² + ε²) with ε² = damping² (1 − (σ/t)²),
+  /// which equals 1/σ at σ = t, so the pseudo-inverse is continuous and exact above t
+  /// (Nakamura & Hanafusa's variable damping). The damping acts only near singularities.
+  double threshold = 1e-3;
+  double damping = 0.05;
+  /// Singular values below this (relative to the largest of the stack) are structural zeros.
+  double rank_tolerance = 1e-12;
+};
+
+/// Eq. 4-5: q̇_i = q̇_{i-1} + (J_i P_{i-1})⁺ (r_i − J_i q̇_{i-1}),  P_i = P_{i-1} − (J_i P_{i-1})⁺ J_i P_{i-1}.
+/// Each (J_i P_{i-1})⁺ comes from the eigen-decomposition of the m_i x m_i Gram matrix
+/// (J_i P)(J_i P)ᵀ = U Σ² Uᵀ: (J_i P)⁺ = (J_i P)ᵀ U f(Σ) Uᵀ with f(σ) = 1/σ² (damped near zero).
+class ProjectionSolver final : public StackSolver {
+ public:
+  ProjectionSolver(int max_rows, int nv, DampingSettings damping);
+
+  void solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
+             SolveReport& report) noexcept override;
+  const Eigen::MatrixXd& nullSpaceProjector() const override { return P_; }
+  const DampingSettings& damping() const { return damping_; }
+
+ private:
+  DampingSettings damping_;
+  Eigen::MatrixXd P_;   ///< nv x nv
+  Eigen::MatrixXd A_;   ///< max_rows x nv: J_i P_{i-1}
+  Eigen::MatrixXd B_;   ///< max_rows x nv: f(Σ) Uᵀ A
+  Eigen::MatrixXd C_;   ///< max_rows x nv: Uᵀ A
+  Eigen::VectorXd residual_, y_;
+  std::vector<Eigen::MatrixXd> gram_;  ///< by size m: m x m
+  std::vector<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>> eigen_;  ///< by size m
+};
+
+}  // namespace clearance::control

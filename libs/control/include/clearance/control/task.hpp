@@ -1,0 +1,65 @@
+#pragma once
+// A task of the stack (METHOD.md §2): an error e (m rows), its Jacobian J over the velocity vector
+// (m x nv, floating base included) and a reference task velocity ė* = ṙ − λe, where ṙ is a
+// feed-forward (a moving target's velocity, e.g. the walking feet) and λ the task's gain.
+//
+// Tasks are built (and allocate) off the control cycle; update() runs in it and allocates
+// nothing, throws nothing.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "clearance/control/proximity_input.hpp"
+#include "clearance/model/data.hpp"
+#include "clearance/model/model.hpp"
+
+namespace clearance::control {
+
+/// Everything a task may read in one cycle.
+struct TaskContext {
+  const model::Model* model = nullptr;
+  const model::Data* kinematics = nullptr;  ///< after forwardKinematics at q
+  const Eigen::VectorXd* q = nullptr;
+  /// Distances corrected to q (first order, δ + ∇δ·Δq) and their gradients.
+  const DistanceSample* samples = nullptr;
+  int sample_count = 0;
+  double dt = 0.0;
+  double time = 0.0;  ///< controller clock (s)
+  /// The command of the previous cycle (q̇(τ⁻)), for tasks that keep their own continuity.
+  const Eigen::VectorXd* previous_command = nullptr;
+};
+
+class Task {
+ public:
+  Task(std::string name, int rows, int nv, double gain);
+  virtual ~Task() = default;
+  Task(const Task&) = delete;
+  Task& operator=(const Task&) = delete;
+
+  const std::string& name() const { return name_; }
+  /// A short type name for status and summaries ("frame", "com", "collision", ...).
+  virtual const char* type() const = 0;
+  int rows() const { return static_cast<int>(error_.size()); }
+
+  /// Fills error(), jacobian() and reference() for this cycle.
+  virtual void update(const TaskContext& context) noexcept = 0;
+
+  const Eigen::VectorXd& error() const { return error_; }
+  const Eigen::MatrixXd& jacobian() const { return jacobian_; }
+  /// ė*, the task velocity this task asks for.
+  const Eigen::VectorXd& reference() const { return reference_; }
+  /// The norm reported for the task (|e|, or what the task deems meaningful).
+  virtual double errorNorm() const { return error_.norm(); }
+
+  double gain() const { return gain_; }
+  void setGain(double gain) { gain_ = gain; }
+
+ protected:
+  std::string name_;
+  double gain_;
+  Eigen::VectorXd error_;
+  Eigen::MatrixXd jacobian_;
+  Eigen::VectorXd reference_;
+};
+
+}  // namespace clearance::control

@@ -1,0 +1,194 @@
+#pragma once
+// The tasks of METHOD.md §2-4. Each fills e, J (over nv, free-flyer columns included: the paper
+// ignored them, METHOD.md §5) and ė* = ṙ − λe.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <vector>
+
+#include "clearance/control/task.hpp"
+
+namespace clearance::control {
+
+/// Which of the 6 components (x, y, z, rx, ry, rz; world-aligned) a frame task controls.
+using AxisMask = std::array<bool, 6>;
+inline constexpr AxisMask kAllAxes = {true, true, true, true, true, true};
+inline constexpr AxisMask kPositionAxes = {true, true, true, false, false, false};
+inline constexpr AxisMask kOrientationAxes = {false, false, false, true, true, true};
+
+/// A point of a link (its frame origin moved by `offset`, link frame) driven to a world target
+/// pose, or, with a reference link, relative to that link's frame (e.g. a foot w.r.t. the other).
+/// Position error p − p*, orientation error log(R R*ᵀ) (world-aligned), so that ė = J v.
+class FrameTask final : public Task {
+ public:
+  FrameTask(std::string name, const model::Model& model, int link, AxisMask axes, double gain,
+            Eigen::Vector3d offset = Eigen::Vector3d::Zero(), int reference_link = -1);
+  const char* type() const override { return "frame"; }
+  void update(const TaskContext& context) noexcept override;
+
+  /// Target pose (world, or in the reference link's frame) and its twist [linear; angular]
+  /// (world-aligned), the feed-forward ṙ.
+  void setTarget(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation,
+                 const Eigen::Matrix<double, 6, 1>& velocity = Eigen::Matrix<double, 6, 1>::Zero());
+  const Eigen::Vector3d& targetPosition() const { return target_position_; }
+  const Eigen::Matrix3d& targetRotation() const { return target_rotation_; }
+  /// The point's current world position and the link's rotation (after update()).
+  const Eigen::Vector3d& position() const { return position_; }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }
+  int link() const { return link_; }
+
+ private:
+  int link_, reference_link_;
+  AxisMask axes_;
+  Eigen::Vector3d offset_;
+  Eigen::Vector3d target_position_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d target_rotation_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 6, 1> target_velocity_ = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Vector3d position_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation_ = Eigen::Matrix3d::Identity();
+  Eigen::MatrixXd full_, reference_full_;  ///< 6 x nv
+};
+
+/// The centre of mass to a world target (selectable x, y, z).
+class CenterOfMassTask final : public Task {
+ public:
+  CenterOfMassTask(std::string name, const model::Model& model, std::array<bool, 3> axes,
+                   double gain);
+  const char* type() const override { return "com"; }
+  void update(const TaskContext& context) noexcept override;
+  void setTarget(const Eigen::Vector3d& position,
+                 const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero());
+  const Eigen::Vector3d& targetPosition() const { return target_; }
+  const Eigen::Vector3d& position() const { return com_; }
+
+ private:
+  std::array<bool, 3> axes_;
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero(), velocity_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com_ = Eigen::Vector3d::Zero();
+  Eigen::MatrixXd full_;
+};
+
+/// Actuated joints (all, or the ones listed) to a reference configuration; error by
+/// model::difference.
+class PostureTask final : public Task {
+ public:
+  /// `joints`: v indices of the controlled joints (empty: every actuated joint).
+  PostureTask(std::string name, const model::Model& model, std::vector<int> joints, double gain,
+              Eigen::VectorXd target);
+  const char* type() const override { return "posture"; }
+  void update(const TaskContext& context) noexcept override;
+  void setTarget(const Eigen::VectorXd& q_target) { target_ = q_target; }
+
+ private:
+  std::vector<int> columns_;
+  Eigen::VectorXd target_, tangent_;
+};
+
+/// Gaze (the paper's image centring): the unit axis `axis` of a link (link frame) points at a
+/// world target point. e = a − u with u the unit vector from the link origin to the target
+/// (3 rows, rank 2: the component along the axis is structurally zero and is not damped).
+class GazeTask final : public Task {
+ public:
+  GazeTask(std::string name, const model::Model& model, int link, Eigen::Vector3d axis,
+           double gain);
+  const char* type() const override { return "gaze"; }
+  void update(const TaskContext& context) noexcept override;
+  void setTarget(const Eigen::Vector3d& point) { target_ = point; }
+  const Eigen::Vector3d& target() const { return target_; }
+
+ private:
+  int link_;
+  Eigen::Vector3d axis_, target_ = Eigen::Vector3d::UnitX();
+  Eigen::MatrixXd full_;
+};
+
+/// Joint-limit avoidance by gradient projection (eq. 8, 12-13): V = ½ Σ α_i² / Δq_i with α_i the
+/// excursion past thresholds placed `margin`·Δq inside the limits. As one row J = ∇Vᵀ with
+/// reference −κ‖∇V‖², it gives q̇ = −κ∇V in the null space of the levels above and locks that
+/// direction for the levels below, so a full-rank posture task placed below cannot undo it.
+class JointLimitTask final : public Task {
+ public:
+  JointLimitTask(std::string name, const model::Model& model, double kappa, double margin);
+  const char* type() const override { return "joint_limits"; }
+  void update(const TaskContext& context) noexcept override;
+  double errorNorm() const override { return error_[0]; }
+  int activeJoints() const { return active_; }
+
+ private:
+  struct Bound {
+    int q = -1, v = -1;
+    double lower = 0, upper = 0, range = 1;
+  };
+  std::vector<Bound> bounds_;
+  int active_ = 0;
+};
+
+/// One collision row's state: which pair it holds and how its reference leaves the task
+/// velocity the pair had when it activated (so that activation causes no jump in q̇).
+struct CollisionRow {
+  PairKey pair = 0;
+  bool used = false;
+  double offset = 0.0;  ///< ė(τ) − ė*(τ), relaxed toward 0 at the braking rate
+};
+
+/// Self-collision (and obstacle) avoidance, eq. 14-18, as one scalar row (eq. 14-16) or N_c rows
+/// (eq. 18). See the .cpp for the regularisation at activation.
+class CollisionTask final : public Task {
+ public:
+  enum class Form { Scalar, Multi };
+  struct Settings {
+    Form form = Form::Multi;
+    int rows = 5;  ///< N_c (Multi)
+    double gain = 10.0;
+    /// A pair activates below α and releases above α + release (m): the equality task holds it
+    /// at α + release/2, so that lower tasks pulling away can free it (METHOD.md §5 names the
+    /// equality task's sticking; inequalities are a later solver's job).
+    double release = 0.5e-3;
+    double max_acceleration = 20.0;  ///< q̈_max: the braking rate of a row is derived from it
+  };
+  CollisionTask(std::string name, int nv, int pair_capacity, Settings settings);
+  const char* type() const override { return "collision"; }
+  void update(const TaskContext& context) noexcept override;
+  double errorNorm() const override;
+
+  /// Pairs that were active but got no row this cycle (Multi).
+  int overflow() const { return overflow_; }
+  long long overflowTotal() const { return overflow_total_; }
+  int activePairs() const { return active_count_; }
+  const std::vector<CollisionRow>& rowsState() const { return slots_; }
+  /// Restricts the task to pairs for which `use[key]` is true (default: every pair).
+  void setPairFilter(std::vector<char> use) { filter_ = std::move(use); }
+
+ private:
+  double brakingRate(const Eigen::Ref<const Eigen::VectorXd>& g) const;
+  Settings settings_;
+  int nv_;
+  std::vector<CollisionRow> slots_;
+  std::vector<char> filter_, active_;  ///< by pair key
+  std::vector<int> candidates_;        ///< scratch: sample indices
+  double scalar_offset_ = 0.0;
+  bool scalar_active_ = false;
+  int overflow_ = 0, active_count_ = 0;
+  long long overflow_total_ = 0;
+  double cost_ = 0.0;
+};
+
+/// Distance control between two bodies (eq. 19): V = (δ − α0)², no threshold test; the pair is
+/// computed exactly every cycle (never culled).
+class DistanceTask final : public Task {
+ public:
+  DistanceTask(std::string name, int nv, PairKey pair, double target, double gain);
+  const char* type() const override { return "distance"; }
+  void update(const TaskContext& context) noexcept override;
+  double errorNorm() const override { return std::abs(distance_ - target_); }
+  PairKey pair() const { return pair_; }
+  double distance() const { return distance_; }
+  void setTarget(double alpha0) { target_ = alpha0; }
+
+ private:
+  PairKey pair_;
+  double target_;
+  double distance_ = 0.0;
+};
+
+}  // namespace clearance::control

@@ -1,0 +1,370 @@
+#include "clearance/control/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string_view>
+
+#include "clearance/model/kinematics.hpp"
+
+namespace clearance::control {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microseconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+/// Tasks that keep their own continuity at activation (the collision rows) take no eq. 7 term.
+bool ownsContinuity(const Task& task) { return std::string_view(task.type()) == "collision"; }
+
+}  // namespace
+
+const char* safetyStateName(SafetyState state) {
+  switch (state) {
+    case SafetyState::Running: return "running";
+    case SafetyState::Stopping: return "stopping";
+    case SafetyState::Holding: return "holding";
+  }
+  return "?";
+}
+
+const char* faultName(Fault fault) {
+  switch (fault) {
+    case Fault::None: return "none";
+    case Fault::StateStale: return "state stale";
+    case Fault::StateInvalid: return "state invalid";
+    case Fault::ProximityStale: return "proximity stale";
+    case Fault::ProximityInvalid: return "proximity invalid";
+    case Fault::OutputInvalid: return "output invalid";
+  }
+  return "?";
+}
+
+Controller::Controller(const model::Model& model, ControllerSettings settings, int pair_capacity,
+                       std::unique_ptr<StackSolver> solver)
+    : model_(model),
+      settings_(settings),
+      pair_capacity_(pair_capacity),
+      solver_(solver ? std::move(solver)
+                     : std::make_unique<ProjectionSolver>(settings.max_rows, model.nv,
+                                                          settings.damping)),
+      kinematics_(model),
+      stack_(settings.max_levels, settings.max_rows, model.nv),
+      solve_report_(settings.max_levels),
+      velocity_limit_(Eigen::VectorXd::Constant(model.nv,
+                                                std::numeric_limits<double>::infinity())),
+      joint_blend_(Eigen::VectorXd::Zero(model.nv)),
+      dq_(Eigen::VectorXd::Zero(model.nv)),
+      q_current_(model.neutralConfiguration()),
+      ramp_from_(Eigen::VectorXd::Zero(model.nv)),
+      command_(Eigen::VectorXd::Zero(model.nv)),
+      previous_(Eigen::VectorXd::Zero(model.nv)),
+      nominal_(Eigen::VectorXd::Zero(model.nv)),
+      scratch_(Eigen::VectorXd::Zero(settings.max_rows)) {
+  if (!(settings.dt > 0)) throw std::invalid_argument("controller: dt must be positive");
+  if (settings.staleness_states < 3)
+    throw std::invalid_argument("controller: staleness bound must be at least 3 states");
+  entries_.reserve(static_cast<std::size_t>(settings.max_tasks));
+  offsets_.assign(static_cast<std::size_t>(settings.max_tasks),
+                  Eigen::VectorXd::Zero(settings.max_rows));
+  corrected_.resize(static_cast<std::size_t>(pair_capacity));
+  const auto history = static_cast<std::size_t>(settings.staleness_states + 1);
+  history_seq_.assign(history, ~std::uint64_t{0});
+  history_q_.assign(history, model.neutralConfiguration());
+  double vmax = 0.0;
+  for (const model::Joint& j : model.joints) {
+    if (j.v_index < 0 || j.type == model::JointType::Floating) continue;
+    velocity_limit_[j.v_index] = j.velocity_limit * settings.velocity_limit_scale;
+    if (std::isfinite(velocity_limit_[j.v_index]))
+      vmax = std::max(vmax, velocity_limit_[j.v_index]);
+  }
+  // The ramp sheds at most q̈_max·dt per step: it lengthens to ‖q̇_max‖∞ / q̈_max when the
+  // configured time is too short for the fastest joint.
+  stop_ramp_ = std::max(settings.stop_ramp, vmax / settings.max_acceleration);
+}
+
+void Controller::push(std::unique_ptr<Task> task, int level) {
+  if (!task) throw std::invalid_argument("push: no task");
+  if (find(task->name()))
+    throw std::invalid_argument("push: a task named '" + task->name() + "' is in the stack");
+  if (task->jacobian().cols() != model_.nv)
+    throw std::invalid_argument("push: task '" + task->name() + "' has a Jacobian of " +
+                                std::to_string(task->jacobian().cols()) + " columns, expected nv = " +
+                                std::to_string(model_.nv));
+  if (static_cast<int>(entries_.size()) >= settings_.max_tasks)
+    throw std::invalid_argument("push: the stack holds max_tasks = " +
+                                std::to_string(settings_.max_tasks) + " tasks");
+  int rows = task->rows(), levels = 1;
+  bool level_exists = false;
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    if (entries_[i].level == level) {
+      rows += entries_[i].task->rows();
+      level_exists = true;
+    }
+    if (i == 0 || entries_[i].level != entries_[i - 1].level) ++levels;
+  }
+  if (level_exists) --levels;
+  if (rows > settings_.max_rows)
+    throw std::invalid_argument("push: level " + std::to_string(level) + " would have " +
+                                std::to_string(rows) + " rows, above max_rows = " +
+                                std::to_string(settings_.max_rows));
+  if (levels > settings_.max_levels)
+    throw std::invalid_argument("push: the stack would have " + std::to_string(levels) +
+                                " levels, above max_levels = " +
+                                std::to_string(settings_.max_levels));
+  // Keep entries sorted by level, push order within a level; the reserve makes this allocation-free.
+  auto at = std::upper_bound(entries_.begin(), entries_.end(), level,
+                             [](int l, const Entry& e) { return l < e.level; });
+  entries_.insert(at, Entry{std::move(task), level});
+  markChange(Change::Update);
+}
+
+bool Controller::remove(const std::string& name) {
+  for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+    if (it->task->name() != name) continue;
+    entries_.erase(it);
+    markChange(Change::Remove);
+    return true;
+  }
+  return false;
+}
+
+bool Controller::setLevel(const std::string& name, int level) {
+  for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+    if (it->task->name() != name) continue;
+    Entry moved = std::move(*it);
+    entries_.erase(it);
+    moved.level = level;
+    auto at = std::upper_bound(entries_.begin(), entries_.end(), level,
+                               [](int l, const Entry& e) { return l < e.level; });
+    entries_.insert(at, std::move(moved));
+    markChange(Change::Remove);  // a reorder changes priorities: joint-space blend
+    return true;
+  }
+  return false;
+}
+
+void Controller::notifyUpdate() { markChange(Change::Update); }
+
+void Controller::markChange(Change change) {
+  if (change == Change::Remove || pending_ == Change::None) pending_ = change;
+}
+
+Task* Controller::find(const std::string& name) const {
+  for (const Entry& e : entries_)
+    if (e.task->name() == name) return e.task.get();
+  return nullptr;
+}
+
+int Controller::level(const std::string& name) const {
+  for (const Entry& e : entries_)
+    if (e.task->name() == name) return e.level;
+  return -1;
+}
+
+Fault Controller::checkInputs(const StateInput& state, const ProximityInput& proximity) noexcept {
+  if (!state.q || state.q->size() != model_.nq || !state.q->allFinite()) return Fault::StateInvalid;
+  if (model_.floating_base && std::abs(state.q->segment<4>(3).norm() - 1.0) > 1e-3)
+    return Fault::StateInvalid;
+  if (have_state_ && state.seq == last_state_seq_) {
+    ++state_unchanged_;
+  } else {
+    state_unchanged_ = 0;
+  }
+  have_state_ = true;
+  last_state_seq_ = state.seq;
+  if (state_unchanged_ >= settings_.staleness_states) return Fault::StateStale;
+  if (!proximity.valid || proximity.state_seq > state.seq || proximity.count < 0 ||
+      proximity.count > pair_capacity_ || (proximity.count > 0 && !proximity.samples))
+    return Fault::ProximityInvalid;
+  if (state.seq - proximity.state_seq >= static_cast<std::uint64_t>(settings_.staleness_states))
+    return Fault::ProximityStale;
+  for (int i = 0; i < proximity.count; ++i) {
+    const DistanceSample& s = proximity.samples[i];
+    if (s.pair >= static_cast<PairKey>(pair_capacity_) || !std::isfinite(s.distance) ||
+        !std::isfinite(s.activation))
+      return Fault::ProximityInvalid;
+    if (s.exact && (!s.gradient || !s.gradientVector(model_.nv).allFinite()))
+      return Fault::ProximityInvalid;
+  }
+  return Fault::None;
+}
+
+void Controller::correctSamples(const ProximityInput& proximity, const Eigen::VectorXd& q) noexcept {
+  // δ(q) ≈ δ(q_p) + ∇δ·(q ⊖ q_p): a frame N states old is brought to the current state.
+  const std::size_t n = history_seq_.size();
+  const std::size_t slot = static_cast<std::size_t>(proximity.state_seq % n);
+  const bool corrected = history_seq_[slot] == proximity.state_seq &&
+                         proximity.state_seq != last_state_seq_;
+  if (corrected) model::difference(model_, history_q_[slot], q, dq_);
+  corrected_count_ = proximity.count;
+  for (int i = 0; i < proximity.count; ++i) {
+    DistanceSample s = proximity.samples[i];
+    if (corrected && s.exact) s.distance += s.gradientVector(model_.nv).dot(dq_);
+    corrected_[static_cast<std::size_t>(i)] = s;
+  }
+}
+
+void Controller::assemble(double decay) noexcept {
+  stack_.count = 0;
+  int current = 0;
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    const Entry& e = entries_[i];
+    if (i == 0 || e.level != current) {
+      current = e.level;
+      stack_.levels[static_cast<std::size_t>(stack_.count++)].rows = 0;
+    }
+    LevelStack::Level& L = stack_.levels[static_cast<std::size_t>(stack_.count - 1)];
+    const int m = e.task->rows();
+    L.J.middleRows(L.rows, m) = e.task->jacobian();
+    L.r.segment(L.rows, m) = e.task->reference();
+    if (decay != 0.0) L.r.segment(L.rows, m) += decay * offsets_[i].head(m);
+    L.rows += m;
+  }
+}
+
+void Controller::rampDown() noexcept {
+  // Linear ramp from the command at detection to zero over the stop ramp, timed from detection.
+  const double elapsed = time_ - ramp_start_ + settings_.dt;
+  const double duration = std::max(stop_ramp_, ramp_from_.lpNorm<Eigen::Infinity>() /
+                                                   settings_.max_acceleration);
+  const double factor = std::max(0.0, 1.0 - elapsed / duration);
+  command_ = factor * ramp_from_;
+  if (factor == 0.0) safety_ = SafetyState::Holding;
+}
+
+const Eigen::VectorXd& Controller::step(const StateInput& state,
+                                        const ProximityInput& proximity) noexcept {
+  report_ = StepReport{};
+  const Fault fault = checkInputs(state, proximity);
+  if (fault != Fault::None || safety_ == SafetyState::Stopping) {
+    if (safety_ == SafetyState::Running) {
+      safety_ = SafetyState::Stopping;
+      ramp_from_ = previous_;
+      ramp_start_ = time_;
+      last_fault_ = fault;
+      blending_ = false;
+    }
+    if (safety_ == SafetyState::Stopping) rampDown();
+    else command_.setZero();
+    report_.fault = fault;
+    report_.safety = safety_;
+    previous_ = command_;
+    time_ += settings_.dt;
+    return command_;
+  }
+  if (safety_ == SafetyState::Holding) {
+    // Inputs are good again: resume from rest through the transition law.
+    safety_ = SafetyState::Running;
+    markChange(Change::Update);
+  }
+
+  q_current_ = *state.q;
+  model::forwardKinematics(model_, kinematics_, q_current_);
+  correctSamples(proximity, q_current_);
+  const std::size_t slot = static_cast<std::size_t>(state.seq % history_seq_.size());
+  history_seq_[slot] = state.seq;
+  history_q_[slot] = q_current_;
+
+  TaskContext context;
+  context.model = &model_;
+  context.kinematics = &kinematics_;
+  context.q = &q_current_;
+  context.samples = corrected_.data();
+  context.sample_count = corrected_count_;
+  context.dt = settings_.dt;
+  context.time = time_;
+  context.previous_command = &previous_;
+  for (Entry& e : entries_)
+    e.task->update(context);
+
+  const auto t0 = Clock::now();
+  if (pending_ != Change::None) {
+    assemble(0.0);
+    solver_->solve(stack_, nominal_, solve_report_);
+    report_.plain_jump = (nominal_ - previous_).lpNorm<Eigen::Infinity>();
+    report_.stack_changed = true;
+    if (settings_.transition == Transition::Plain) {
+      command_ = nominal_;
+      blending_ = false;
+    } else {
+      if (settings_.transition == Transition::Task && pending_ == Change::Update) {
+        // Eq. 7: each task starts from the task velocity it had, ė(τ) = J q̇(τ⁻).
+        for (std::size_t i = 0; i < entries_.size(); ++i) {
+          const Task& t = *entries_[i].task;
+          const int m = t.rows();
+          if (ownsContinuity(t)) {
+            offsets_[i].head(m).setZero();
+            continue;
+          }
+          offsets_[i].head(m).noalias() = t.jacobian() * previous_;
+          offsets_[i].head(m) -= t.reference();
+        }
+        assemble(1.0);
+        solver_->solve(stack_, command_, solve_report_);
+      } else {
+        for (std::size_t i = 0; i < entries_.size(); ++i)
+          offsets_[i].setZero();
+        command_ = nominal_;
+      }
+      joint_blend_ = previous_ - command_;
+      command_ = previous_;
+      blending_ = true;
+      blend_start_ = time_;
+    }
+    pending_ = Change::None;
+  } else {
+    double decay = 0.0;
+    if (blending_) {
+      decay = std::exp(-settings_.mu * (time_ - blend_start_));
+      if (decay < 1e-9) {
+        blending_ = false;
+        decay = 0.0;
+      }
+    }
+    assemble(decay);
+    solver_->solve(stack_, command_, solve_report_);
+    if (decay != 0.0) {
+      command_ += decay * joint_blend_;
+      // The joint-space term is the only part of q̇ outside the hierarchy: its effect on each
+      // level's task velocities is the priority violation of the blend.
+      for (int l = 0; l < stack_.count; ++l) {
+        const LevelStack::Level& L = stack_.levels[static_cast<std::size_t>(l)];
+        auto v = scratch_.head(L.rows);
+        v.noalias() = L.J.topRows(L.rows) * joint_blend_;
+        report_.priority_violation = std::max(report_.priority_violation, decay * v.norm());
+      }
+    }
+  }
+  report_.solver_time_us = microseconds(t0, Clock::now());
+
+  // Joint velocity limits by uniform scaling, which keeps the direction (and the priorities).
+  double scale = 1.0;
+  for (Eigen::Index v = 0; v < command_.size(); ++v)
+    if (std::abs(command_[v]) > velocity_limit_[v])
+      scale = std::min(scale, velocity_limit_[v] / std::abs(command_[v]));
+  if (scale < 1.0) {
+    command_ *= scale;
+    ++saturations_;
+    report_.saturated = true;
+    report_.scale = scale;
+  }
+  if (!command_.allFinite()) {
+    // Never send a NaN: stop from the last good command.
+    safety_ = SafetyState::Stopping;
+    last_fault_ = Fault::OutputInvalid;
+    ramp_from_ = previous_;
+    ramp_start_ = time_;
+    rampDown();
+    report_.fault = Fault::OutputInvalid;
+  }
+  if (report_.stack_changed) report_.dq_jump = (command_ - previous_).lpNorm<Eigen::Infinity>();
+  report_.safety = safety_;
+  previous_ = command_;
+  time_ += settings_.dt;
+  return command_;
+}
+
+}  // namespace clearance::control

@@ -1,0 +1,94 @@
+#include "clearance/control/solver.hpp"
+
+#include <cmath>
+
+namespace clearance::control {
+
+LevelStack::LevelStack(int max_levels, int max_rows_, int nv_) : nv(nv_), max_rows(max_rows_) {
+  levels.resize(static_cast<std::size_t>(max_levels));
+  for (Level& level : levels) {
+    level.J = Eigen::MatrixXd::Zero(max_rows, nv);
+    level.r = Eigen::VectorXd::Zero(max_rows);
+  }
+}
+
+ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping)
+    : damping_(damping),
+      P_(Eigen::MatrixXd::Identity(nv, nv)),
+      A_(max_rows, nv),
+      B_(max_rows, nv),
+      C_(max_rows, nv),
+      residual_(max_rows),
+      y_(max_rows) {
+  gram_.resize(static_cast<std::size_t>(max_rows) + 1);
+  eigen_.reserve(static_cast<std::size_t>(max_rows) + 1);
+  for (int m = 0; m <= max_rows; ++m) {
+    gram_[static_cast<std::size_t>(m)] = Eigen::MatrixXd::Zero(m, m);
+    eigen_.emplace_back(m);
+    // A first decomposition sizes every internal buffer, so later ones allocate nothing.
+    if (m > 0) eigen_.back().compute(Eigen::MatrixXd::Identity(m, m));
+  }
+}
+
+void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
+                             SolveReport& report) noexcept {
+  qdot.setZero();
+  P_.setIdentity();
+  const double t = damping_.threshold;
+  for (int i = 0; i < stack.count; ++i) {
+    const LevelStack::Level& level = stack.levels[static_cast<std::size_t>(i)];
+    const int m = level.rows;
+    report.min_singular[static_cast<std::size_t>(i)] = 0.0;
+    report.damped[static_cast<std::size_t>(i)] = false;
+    report.rank[static_cast<std::size_t>(i)] = 0;
+    if (m == 0) continue;
+    auto A = A_.topRows(m);
+    auto B = B_.topRows(m);
+    A.noalias() = level.J.topRows(m) * P_;
+    auto res = residual_.head(m);
+    res = level.r.head(m);
+    res.noalias() -= level.J.topRows(m) * qdot;
+
+    Eigen::MatrixXd& G = gram_[static_cast<std::size_t>(m)];
+    G.noalias() = A * A.transpose();
+    auto& eig = eigen_[static_cast<std::size_t>(m)];
+    eig.compute(G);
+    const Eigen::VectorXd& s2 = eig.eigenvalues();  // ascending, σ²
+    const Eigen::MatrixXd& U = eig.eigenvectors();
+    const double largest = std::max(s2[m - 1], 0.0);
+    const double zero = damping_.rank_tolerance * damping_.rank_tolerance * std::max(largest, 1.0);
+    double min_sigma = 0.0;
+    // C = Uᵀ A (its rows are σ_k times the right singular vectors), B = f(Σ) C.
+    auto C = C_.topRows(m);
+    C.noalias() = U.transpose() * A;
+    B = C;
+    auto y = y_.head(m);
+    y.noalias() = U.transpose() * res;
+    int rank = 0;
+    for (int k = 0; k < m; ++k) {
+      const double sigma2 = std::max(s2[k], 0.0);
+      double f = 0.0;
+      if (sigma2 > zero) {
+        const double sigma = std::sqrt(sigma2);
+        ++rank;
+        if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
+        if (sigma >= t) {
+          f = 1.0 / sigma2;
+        } else {
+          const double eps2 = damping_.damping * damping_.damping * (1.0 - sigma2 / (t * t));
+          f = 1.0 / (sigma2 + eps2);
+          report.damped[static_cast<std::size_t>(i)] = true;
+        }
+      }
+      B.row(k) *= f;
+      y[k] *= f;
+    }
+    report.min_singular[static_cast<std::size_t>(i)] = min_sigma;
+    report.rank[static_cast<std::size_t>(i)] = rank;
+    // q̇ += Aᵀ U f Uᵀ res (eq. 4);  P −= Aᵀ U f Uᵀ A (eq. 5).
+    qdot.noalias() += C.transpose() * y;
+    P_.noalias() -= C.transpose() * B;
+  }
+}
+
+}  // namespace clearance::control
