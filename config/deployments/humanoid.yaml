@@ -6,6 +6,17 @@ robot:
   reference_posture:    # arms 0.1 rad out: at rest every checked pair is >= 15 mm apart
     r_shoulder_r_joint: -0.1
     l_shoulder_r_joint: 0.1
+  frames:               # roles -> links: scenarios name roles, so they run on every robot
+    head: head_link
+    right_gripper: r_gripper_link
+    left_gripper: l_gripper_link
+    right_wrist: r_wrist_link
+    left_wrist: l_wrist_link
+    right_foot: r_ankle_r_link
+    left_foot: l_ankle_r_link
+    chest: chest_link
+    pelvis: base_link
+    left_knee: l_knee_link
 proximity:
   radii: {r: 0.005, R: 1.0}
   activation_distance: 0.01
@@ -25,6 +36,8 @@ proximity:
       - [chest_link, "*_shoulder_y_link"]
       - [r_shoulder_p_link, r_shoulder_y_link]
       - [l_shoulder_p_link, l_shoulder_y_link]
+    activation:           # distance_head_gripper drives this pair to 1 cm (eq. 19): its own
+      - {pair: [head_link, r_gripper_link], distance: 0.005}   # collision activation sits below that
   obstacles:
     - name: ball
       shape: sphere
@@ -32,3 +45,14 @@ proximity:
       frame: world
       pose: [0.45, -0.35, 0.85]
       activation_distance: 0.1
+control:
+  rate_hz: 200                # the one source of dt
+  lambda: 2.0                 # default task gain (1/s)
+  mu: 5.0                     # transition decay of eq. 7 (1/s), >= 2 lambda; mu x the plain jump <= q-ddot max
+  collision_gain: 10.0        # lambda of the self-collision task (1/s)
+  collision_rows: 5           # N_c of eq. 18
+  max_acceleration: 20.0      # q-ddot max (rad/s^2): the stop ramp's slope
+  staleness_states: 3
+  stop_ramp: 0.1              # s
+  velocity_limit_scale: 0.33    # of the URDF limits: the fastest joint can stop within the ramp
+scenario: ../scenarios/distance_head_gripper.yaml

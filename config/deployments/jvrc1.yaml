@@ -7,6 +7,17 @@ robot:
   package_paths:
     jvrc_description: ${CLEARANCE_SHARED}/models/jvrc1
   floating_base: true
+  frames:               # roles -> links: scenarios name roles, so they run on every robot
+    head: NECK_P_S
+    right_gripper: R_WRIST_Y_S
+    left_gripper: L_WRIST_Y_S
+    right_wrist: R_WRIST_Y_S
+    left_wrist: L_WRIST_Y_S
+    right_foot: R_ANKLE_P_S
+    left_foot: L_ANKLE_P_S
+    chest: WAIST_R_S
+    pelvis: PELVIS_S
+    left_knee: L_KNEE_S
 proximity:
   radii: {r: 0.005, R: 1.0}      # STP-BV small and big radii (m), as the reference files
   activation_distance: 0.01       # alpha of eq. 14 (m), the paper's value
@@ -38,6 +49,8 @@ proximity:
       - [right_arm, right_leg]
       - [left_arm, left_leg]
       - [right_leg, left_leg]
+    activation:           # distance_head_gripper drives this pair to 1 cm (eq. 19): its own
+      - {pair: [NECK_P_S, R_WRIST_Y_S], distance: 0.005}   # collision activation sits below that
   obstacles:
     - name: ball                  # the paper's known obstacle: a 25 cm ball
       shape: sphere
@@ -45,3 +58,14 @@ proximity:
       frame: world
       pose: [0.45, -0.35, 0.85]
       activation_distance: 0.1
+control:
+  rate_hz: 200                # the one source of dt
+  lambda: 2.0                 # default task gain (1/s)
+  mu: 5.0                     # transition decay of eq. 7 (1/s), >= 2 lambda; mu x the plain jump <= q-ddot max
+  collision_gain: 10.0        # lambda of the self-collision task (1/s)
+  collision_rows: 5           # N_c of eq. 18
+  max_acceleration: 20.0      # q-ddot max (rad/s^2): the stop ramp's slope
+  staleness_states: 3
+  stop_ramp: 0.1              # s
+  velocity_limit_scale: 0.15    # of the URDF limits: the fastest joint can stop within the ramp
+scenario: ../scenarios/distance_head_gripper.yaml

@@ -159,8 +159,11 @@ DistanceTask::DistanceTask(std::string name, int nv, PairKey pair, double target
     : Task(std::move(name), 1, nv, gain), pair_(pair), target_(target) {}
 
 void DistanceTask::update(const TaskContext& c) noexcept {
-  // Eq. 19 as written: e = (δ − α0)², J = 2(δ − α0)∇δ, ė* = −λe; near convergence J → 0 and the
-  // solver's damping takes over (the singularity the collision task avoids by normalising).
+  // Eq. 19, V = (δ − α0)² with ė* = −λV, asks δ̇ = −(λ/2)(δ − α0) wherever its row 2(δ − α0)∇δ
+  // is not zero. The row vanishes at convergence, where the damping would hand its direction to
+  // the levels below through a near-singular projector (a q̇ spike of ~1 rad/s was measured on
+  // the humanoid). The normalised row (J = ∇δ, e = δ − α0, reference −(λ/2)e) asks the same
+  // and is never singular, so the distance decays as exp(−λt/2) down to the solver's precision.
   jacobian_.setZero();
   const DistanceSample* s = findSample(c, pair_);
   if (!s || !s->gradient) {
@@ -169,10 +172,9 @@ void DistanceTask::update(const TaskContext& c) noexcept {
     return;
   }
   distance_ = s->distance;
-  const double d = distance_ - target_;
-  error_[0] = d * d;
-  jacobian_.row(0) = (2.0 * d) * s->gradientVector(static_cast<int>(jacobian_.cols())).transpose();
-  reference_[0] = -gain_ * error_[0];
+  error_[0] = distance_ - target_;
+  jacobian_.row(0) = s->gradientVector(static_cast<int>(jacobian_.cols())).transpose();
+  reference_[0] = -0.5 * gain_ * error_[0];
 }
 
 }  // namespace clearance::control

@@ -87,13 +87,13 @@ struct ControlConfig {
   double kappa = 0.5;            ///< joint-limit gradient gain κ of eq. 8
   double collision_gain = 10.0;  ///< λ of the self-collision task (1/s)
   int collision_rows = 5;        ///< N_c of the multi-dimensional task (eq. 18)
-  double damping = 0.05;         ///< damping factor used below damping_threshold
+  double damping = 1e-3;         ///< damping factor used below damping_threshold
   double damping_threshold = 1e-3;  ///< singular values below this are damped
   double max_acceleration = 20.0;   ///< q̈_max (rad/s²): the stop ramp's slope
   int staleness_states = 3;         ///< inputs older than this many states stop the robot
   double stop_ramp = 0.1;           ///< s; lengthened to ‖q̇_max‖∞ / q̈_max when too short
   int max_levels = 8;               ///< levels of the stack, fixed when it is built
-  int max_rows = 24;                ///< rows of one level
+  int max_rows = 64;                ///< rows of one level
   double velocity_limit_scale = 1.0;  ///< of the URDF's velocity limits
   double joint_limit_margin = 0.05;   ///< activation thresholds, as a fraction of the range
   std::string transition = "task";    ///< task (eq. 7) | joint (joint-space blend) | plain

@@ -40,7 +40,7 @@ struct ControllerSettings {
   int staleness_states = 3;           ///< inputs this many states old (or older) are stale
   double stop_ramp = 0.1;             ///< s
   int max_levels = 8;
-  int max_rows = 24;
+  int max_rows = 64;
   int max_tasks = 32;
   double velocity_limit_scale = 1.0;  ///< of the model's velocity limits
   Transition transition = Transition::Task;

@@ -49,9 +49,10 @@ struct DampingSettings {
   /// which equals 1/σ at σ = t, so the pseudo-inverse is continuous and exact above t
   /// (Nakamura & Hanafusa's variable damping). The damping acts only near singularities.
   double threshold = 1e-3;
-  double damping = 0.05;
-  /// Singular values below this (relative to the largest of the stack) are structural zeros.
-  double rank_tolerance = 1e-12;
+  double damping = 1e-3;
+  /// Singular values below this (relative to the level's largest, at least 1) are structural
+  /// zeros: the Gram matrix squares σ, so values under ~1e-8 are rounding noise of the projector.
+  double rank_tolerance = 1e-6;
 };
 
 /// Eq. 4-5: q̇_i = q̇_{i-1} + (J_i P_{i-1})⁺ (r_i − J_i q̇_{i-1}),  P_i = P_{i-1} − (J_i P_{i-1})⁺ J_i P_{i-1}.

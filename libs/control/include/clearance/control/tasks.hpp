@@ -173,8 +173,8 @@ class CollisionTask final : public Task {
   double cost_ = 0.0;
 };
 
-/// Distance control between two bodies (eq. 19): V = (δ − α0)², no threshold test; the pair is
-/// computed exactly every cycle (never culled).
+/// Distance control between two bodies (eq. 19): V = (δ − α0)², no threshold test, as its
+/// normalised row (see the .cpp); the pair is computed exactly every cycle (never culled).
 class DistanceTask final : public Task {
  public:
   DistanceTask(std::string name, int nv, PairKey pair, double target, double gain);

@@ -1,0 +1,47 @@
+#pragma once
+// The series a simulation records and the files drawn from them: timeseries.csv, and SVG figures
+// of the distances over time, the gradient components over time (the paper's Fig. 3-4) and the
+// task errors.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "clearance/control/controller.hpp"
+#include "clearance/proximity/proximity_engine.hpp"
+#include "clearance/sequencer/scenario.hpp"
+
+namespace clearance::sequencer {
+
+struct SimResult;
+
+struct Curve {
+  std::string name;
+  std::vector<double> x, y;
+};
+
+/// An SVG line plot of the curves (NaN points break a line). `log_y` plots log10|y|.
+std::string svgPlot(const std::string& title, const std::string& x_label,
+                    const std::string& y_label, const std::vector<Curve>& curves,
+                    bool log_y = false);
+
+class Series {
+ public:
+  void add(double t, const control::Controller& controller, const control::ProximityInput& fresh,
+           const std::vector<PairRef>& watch, const System& system,
+           const proximity::ProximityData& data, double min_distance, double qdot_norm,
+           const control::StepReport& report);
+  /// timeseries.csv, gradients.csv, distances.svg, gradients.svg, errors.svg.
+  void write(const std::string& dir, const SimResult& result,
+             const std::vector<std::string>& task_order) const;
+
+ private:
+  std::vector<double> t_, min_distance_, qdot_norm_;
+  std::map<std::string, std::vector<double>> task_error_;
+  std::vector<std::string> watch_names_;
+  std::vector<std::vector<double>> watch_distance_;
+  std::vector<std::vector<double>> gradient_;  ///< first watched pair's ∂δ/∂q at each step
+  std::vector<std::string> safety_;
+};
+
+}  // namespace clearance::sequencer

@@ -1,0 +1,200 @@
+#include "clearance/sequencer/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "clearance/sequencer/simulation.hpp"
+
+namespace clearance::sequencer {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                               "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+
+}  // namespace
+
+std::string svgPlot(const std::string& title, const std::string& x_label,
+                    const std::string& y_label, const std::vector<Curve>& curves, bool log_y) {
+  const double W = 720, H = 400, left = 70, right = 170, top = 36, bottom = 50;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  const auto Y = [&](double y) { return log_y ? std::log10(std::max(std::abs(y), 1e-12)) : y; };
+  for (const Curve& c : curves)
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+      if (!std::isfinite(c.y[i])) continue;
+      x0 = std::min(x0, c.x[i]);
+      x1 = std::max(x1, c.x[i]);
+      y0 = std::min(y0, Y(c.y[i]));
+      y1 = std::max(y1, Y(c.y[i]));
+    }
+  if (!(x1 > x0)) x1 = x0 + 1;
+  if (!(y1 > y0)) {
+    y0 -= 1;
+    y1 += 1;
+  }
+  const double pad = 0.05 * (y1 - y0);
+  y0 -= pad;
+  y1 += pad;
+  const auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (W - left - right); };
+  const auto py = [&](double y) { return H - bottom - (Y(y) - y0) / (y1 - y0) * (H - top - bottom); };
+  std::ostringstream s;
+  s << std::setprecision(5);
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
+  s << "<text x='" << W / 2 << "' y='20' text-anchor='middle' font-size='14'>" << title << "</text>\n";
+  s << "<rect x='" << left << "' y='" << top << "' width='" << W - left - right << "' height='"
+    << H - top - bottom << "' fill='none' stroke='black'/>\n";
+  for (int k = 0; k <= 4; ++k) {
+    const double xv = x0 + k * (x1 - x0) / 4, yv = y0 + k * (y1 - y0) / 4;
+    s << "<text x='" << px(xv) << "' y='" << H - bottom + 16 << "' text-anchor='middle'>" << xv << "</text>\n";
+    const double ypix = H - bottom - k * (H - top - bottom) / 4;
+    s << "<text x='" << left - 6 << "' y='" << ypix + 4 << "' text-anchor='end'>"
+      << (log_y ? "1e" : "") << yv << "</text>\n";
+    s << "<line x1='" << left << "' x2='" << W - right << "' y1='" << ypix << "' y2='" << ypix
+      << "' stroke='#ddd'/>\n";
+  }
+  s << "<text x='" << (left + W - right) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>" << x_label << "</text>\n";
+  s << "<text x='16' y='" << (top + H - bottom) / 2 << "' text-anchor='middle' transform='rotate(-90 16 "
+    << (top + H - bottom) / 2 << ")'>" << y_label << "</text>\n";
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const char* color = kColors[c % 10];
+    s << "<path fill='none' stroke='" << color << "' stroke-width='1.5' d='";
+    bool pen = false;
+    for (std::size_t i = 0; i < curves[c].x.size(); ++i) {
+      if (!std::isfinite(curves[c].y[i])) {
+        pen = false;
+        continue;
+      }
+      s << (pen ? " L" : " M") << px(curves[c].x[i]) << " " << py(curves[c].y[i]);
+      pen = true;
+    }
+    s << "'/>\n<text x='" << W - right + 8 << "' y='" << top + 14 + 16 * static_cast<double>(c)
+      << "' fill='" << color << "'>" << curves[c].name << "</text>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+void Series::add(double t, const control::Controller& controller,
+                 const control::ProximityInput& fresh, const std::vector<PairRef>& watch,
+                 const System& system, const proximity::ProximityData& data, double min_distance,
+                 double qdot_norm, const control::StepReport& report) {
+  const std::size_t n = t_.size();
+  t_.push_back(t);
+  min_distance_.push_back(min_distance);
+  qdot_norm_.push_back(qdot_norm);
+  safety_.push_back(control::safetyStateName(report.safety));
+  for (int i = 0; i < controller.taskCount(); ++i) {
+    auto& v = task_error_[controller.task(i).name()];
+    v.resize(n, kNaN);
+    v.push_back(controller.task(i).errorNorm());
+  }
+  if (watch_names_.empty())
+    for (const PairRef& p : watch) {
+      watch_names_.push_back(p.label);
+      watch_distance_.emplace_back();
+    }
+  for (std::size_t w = 0; w < watch.size(); ++w) {
+    double d = kNaN;
+    const PairRef& p = watch[w];
+    const Eigen::VectorXd* g = nullptr;
+    if (p.body_b >= 0) {
+      const auto& r = data.self_pairs[static_cast<std::size_t>(system.selfPair(p.body_a, p.body_b))];
+      d = r.distance;
+      g = &r.gradient;
+    } else {
+      const int slot = system.setup.obstacles->find(p.obstacle);
+      for (int i = 0; i < data.obstacle_pair_count; ++i) {
+        const auto& r = data.obstacle_pairs[static_cast<std::size_t>(i)];
+        if (r.obstacle == slot && r.body_a == p.body_a) {
+          d = r.distance;
+          g = &r.gradient;
+        }
+      }
+    }
+    watch_distance_[w].push_back(d);
+    if (w == 0) gradient_.emplace_back(g ? std::vector<double>(g->data(), g->data() + g->size())
+                                         : std::vector<double>());
+  }
+  (void)fresh;
+}
+
+void Series::write(const std::string& dir, const SimResult& result,
+                   const std::vector<std::string>& task_order) const {
+  const std::size_t n = t_.size();
+  std::ofstream csv(dir + "/timeseries.csv");
+  csv << std::setprecision(9) << "time";
+  for (const auto& name : task_order) csv << ",error:" << name;
+  csv << ",min_distance";
+  for (const auto& w : watch_names_) csv << ",distance:" << w;
+  csv << ",qdot_norm,safety,event\n";
+  std::map<std::size_t, std::string> events;
+  for (const auto& tr : result.transitions)
+    events[static_cast<std::size_t>(std::llround(tr.t / result.dt))] += tr.event;
+  for (std::size_t i = 0; i < n; ++i) {
+    csv << t_[i];
+    for (const auto& name : task_order) {
+      const auto& v = task_error_.at(name);
+      csv << ",";
+      if (i < v.size() && std::isfinite(v[i])) csv << v[i];
+    }
+    csv << "," << min_distance_[i];
+    for (const auto& w : watch_distance_) csv << "," << w[i];
+    csv << "," << qdot_norm_[i] << "," << safety_[i] << ",";
+    const auto e = events.find(i);
+    if (e != events.end()) csv << "\"" << e->second << "\"";
+    csv << "\n";
+  }
+  std::vector<Curve> distances;
+  distances.push_back({"min over pairs", t_, min_distance_});
+  for (std::size_t w = 0; w < watch_names_.size(); ++w)
+    distances.push_back({watch_names_[w], t_, watch_distance_[w]});
+  std::ofstream(dir + "/distances.svg")
+      << svgPlot(result.scenario + ": distances", "t (s)", "distance (m)", distances);
+  std::vector<Curve> errors;
+  for (const auto& name : task_order) {
+    auto v = task_error_.at(name);
+    v.resize(n, kNaN);
+    errors.push_back({name, t_, v});
+  }
+  std::ofstream(dir + "/errors.svg")
+      << svgPlot(result.scenario + ": task errors", "t (s)", "log10 |e|", errors, true);
+  if (!gradient_.empty() && !watch_names_.empty()) {
+    std::ofstream g(dir + "/gradients.csv");
+    g << std::setprecision(9);
+    std::size_t nv = 0;
+    for (const auto& row : gradient_) nv = std::max(nv, row.size());
+    g << "time";
+    for (std::size_t c = 0; c < nv; ++c) g << ",v" << c;
+    g << "\n";
+    std::vector<double> peak(nv, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      g << t_[i];
+      for (std::size_t c = 0; c < nv; ++c) {
+        const double v = c < gradient_[i].size() ? gradient_[i][c] : 0.0;
+        g << "," << v;
+        peak[c] = std::max(peak[c], std::abs(v));
+      }
+      g << "\n";
+    }
+    // The components that move most (the paper plots the right arm's).
+    std::vector<std::size_t> order(nv);
+    for (std::size_t c = 0; c < nv; ++c) order[c] = c;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return peak[a] > peak[b]; });
+    std::vector<Curve> curves;
+    for (std::size_t k = 0; k < std::min<std::size_t>(8, nv); ++k) {
+      Curve c{"v" + std::to_string(order[k]), t_, {}};
+      for (std::size_t i = 0; i < n; ++i)
+        c.y.push_back(order[k] < gradient_[i].size() ? gradient_[i][order[k]] : kNaN);
+      curves.push_back(std::move(c));
+    }
+    std::ofstream(dir + "/gradients.svg")
+        << svgPlot(result.scenario + ": gradient of " + watch_names_[0], "t (s)", "dδ/dq (m/rad)", curves);
+  }
+}
+
+}  // namespace clearance::sequencer

@@ -1,0 +1,397 @@
+#include "clearance/sequencer/scenario.hpp"
+
+#include <Eigen/Geometry>
+#include <set>
+
+#include "clearance/config/error.hpp"
+#include "clearance/config/yaml_reader.hpp"
+
+namespace clearance::sequencer {
+namespace {
+
+using config::YamlReader;
+
+const std::set<std::string> kTaskTypes = {"frame",  "position",     "orientation", "com",
+                                          "posture", "gaze",        "joint_limits", "collision",
+                                          "distance"};
+
+class ScenarioReader {
+ public:
+  ScenarioReader(const YamlReader& in, const System& system) : in_(in), sys_(system) {}
+
+  int frame(const YAML::Node& node, const std::string& key) const {
+    const std::string name = in_.text(node, key);
+    const int link = sys_.resolveFrame(name);
+    if (link < 0)
+      in_.fail(node, key, "'" + name + "' is neither a role (" + sys_.roleList() +
+                              ") nor a link of the robot");
+    return link;
+  }
+
+  /// [A, B]: roles or links with collision bodies, or one obstacle name.
+  PairRef pair(const YAML::Node& node, const std::string& key, bool must_be_checked) const {
+    const auto names = in_.pattern(node, key);
+    PairRef ref;
+    ref.label = names.first + " / " + names.second;
+    ref.body_a = sys_.resolveBody(names.first);
+    const int b = sys_.resolveBody(names.second);
+    const auto& obstacles = sys_.deployment().proximity.obstacles;
+    const auto isObstacle = [&](const std::string& n) {
+      for (const auto& o : obstacles)
+        if (o.name == n) return true;
+      return false;
+    };
+    if (ref.body_a < 0)
+      in_.fail(node, key, "'" + names.first + "' is not a role or link with a collision body");
+    if (b >= 0) {
+      ref.body_b = b;
+      if (must_be_checked && sys_.selfPair(ref.body_a, b) < 0)
+        in_.fail(node, key, "pair [" + names.first + ", " + names.second +
+                                "] is not checked by the deployment (add it to proximity.pairs)");
+    } else if (isObstacle(names.second)) {
+      ref.obstacle = names.second;
+    } else {
+      in_.fail(node, key, "'" + names.second + "' is not a role or link with a collision body, "
+                          "nor an obstacle of the deployment");
+    }
+    return ref;
+  }
+
+  TargetSpec target(const YAML::Node& node, const std::string& key) const {
+    TargetSpec t;
+    if (node.IsScalar()) {
+      const std::string v = in_.text(node, key);
+      if (v == "current") return t;
+      if (v == "reference") {
+        t.kind = TargetSpec::Kind::Reference;
+        return t;
+      }
+      in_.fail(node, key, "'" + v + "'; expected current, reference or a mapping");
+    }
+    in_.onlyKeys(node, key, {"position", "rpy", "offset", "obstacle", "frame"});
+    if (node["offset"]) {
+      t.kind = TargetSpec::Kind::Offset;
+      t.position = in_.vector3(node["offset"], key + ".offset");
+    } else if (node["position"]) {
+      t.kind = TargetSpec::Kind::Absolute;
+      t.position = in_.vector3(node["position"], key + ".position");
+    } else if (node["obstacle"]) {
+      t.kind = TargetSpec::Kind::Obstacle;
+      t.name = in_.text(node["obstacle"], key + ".obstacle");
+      bool known = false;
+      for (const auto& o : sys_.deployment().proximity.obstacles)
+        known = known || o.name == t.name;
+      if (!known) in_.fail(node["obstacle"], key + ".obstacle", "no obstacle '" + t.name + "'");
+    } else if (node["frame"]) {
+      t.kind = TargetSpec::Kind::Frame;
+      t.link = frame(node["frame"], key + ".frame");
+    }
+    if (node["rpy"]) {
+      const Eigen::Vector3d rpy = in_.vector3(node["rpy"], key + ".rpy");
+      t.rotation = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                       .toRotationMatrix();
+    }
+    return t;
+  }
+
+  TaskSpec task(const YAML::Node& node, const std::string& key) const {
+    in_.onlyKeys(node, key,
+                 {"name", "type", "level", "gain", "frame", "reference_frame", "offset", "axes",
+                  "target", "axis", "joints", "form", "rows", "pairs", "pair", "margin"});
+    TaskSpec t;
+    t.line = node.Mark().line + 1;
+    t.name = in_.text(in_.require(node, "name", key + ".name", "a task name"), key + ".name");
+    const YAML::Node type = in_.require(node, "type", key + ".type", "a task type");
+    t.type = in_.text(type, key + ".type");
+    if (!kTaskTypes.count(t.type)) {
+      std::string list;
+      for (const auto& k : kTaskTypes)
+        list += (list.empty() ? "" : ", ") + k;
+      in_.fail(type, key + ".type", "unknown task type '" + t.type + "'; expected one of " + list);
+    }
+    if (node["level"]) t.level = static_cast<int>(in_.integer(node["level"], key + ".level", 0, 63));
+    if (node["gain"]) t.gain = in_.nonNegative(node["gain"], key + ".gain");
+    const bool framed = t.type == "frame" || t.type == "position" || t.type == "orientation" ||
+                        t.type == "gaze";
+    if (framed) t.link = frame(in_.require(node, "frame", key + ".frame", "a role or link"),
+                               key + ".frame");
+    else if (node["frame"]) in_.fail(node["frame"], key + ".frame", "not used by type " + t.type);
+    if (node["reference_frame"])
+      t.reference_link = frame(node["reference_frame"], key + ".reference_frame");
+    if (node["offset"]) t.offset = in_.vector3(node["offset"], key + ".offset");
+    if (t.type == "position") t.axes = control::kPositionAxes;
+    if (t.type == "orientation") t.axes = control::kOrientationAxes;
+    if (const auto a = node["axes"]) {
+      if (!a.IsSequence()) in_.fail(a, key + ".axes", "expected a list of x, y, z, rx, ry, rz");
+      t.axes = {false, false, false, false, false, false};
+      const std::vector<std::string> names = {"x", "y", "z", "rx", "ry", "rz"};
+      for (const auto& item : a) {
+        const std::string v = in_.text(item, key + ".axes");
+        const auto it = std::find(names.begin(), names.end(), v);
+        if (it == names.end() || (t.type == "com" && it - names.begin() >= 3))
+          in_.fail(item, key + ".axes", "'" + v + "'; expected x, y, z" +
+                                            (t.type == "com" ? "" : ", rx, ry or rz"));
+        t.axes[static_cast<std::size_t>(it - names.begin())] = true;
+      }
+    }
+    if (t.type == "posture") t.target.kind = TargetSpec::Kind::Reference;
+    if (node["target"]) {
+      if (t.type == "distance") {
+        t.distance_target = in_.nonNegative(node["target"], key + ".target");
+      } else {
+        t.target = target(node["target"], key + ".target");
+      }
+    }
+    if (t.type == "gaze" && t.target.kind == TargetSpec::Kind::Current)
+      in_.fail(node, key + ".target", "a gaze task needs a target point, obstacle or frame");
+    if (node["axis"]) t.axis = in_.vector3(node["axis"], key + ".axis");
+    if (!(t.axis.norm() > 0)) in_.fail(node["axis"], key + ".axis", "expected a non-zero vector");
+    if (const auto j = node["joints"]) {
+      if (!j.IsSequence()) in_.fail(j, key + ".joints", "expected a list of joint names");
+      for (const auto& item : j) {
+        const std::string name = in_.text(item, key + ".joints");
+        const int index = sys_.model().jointIndex(name);
+        if (index < 0 || sys_.model().joints[static_cast<std::size_t>(index)].v_index < 0)
+          in_.fail(item, key + ".joints", "no actuated joint '" + name + "'");
+        t.joints.push_back(sys_.model().joints[static_cast<std::size_t>(index)].v_index);
+      }
+    }
+    if (const auto f = node["form"]) {
+      const std::string v = in_.text(f, key + ".form");
+      if (v == "scalar") t.form = control::CollisionTask::Form::Scalar;
+      else if (v == "multi") t.form = control::CollisionTask::Form::Multi;
+      else in_.fail(f, key + ".form", "'" + v + "'; expected scalar or multi");
+    }
+    if (node["rows"]) t.rows = static_cast<int>(in_.integer(node["rows"], key + ".rows", 1, 64));
+    if (const auto p = node["pairs"]) {
+      t.pairs = in_.text(p, key + ".pairs");
+      if (t.pairs != "self" && t.pairs != "obstacles" && t.pairs != "all")
+        in_.fail(p, key + ".pairs", "'" + t.pairs + "'; expected self, obstacles or all");
+    }
+    if (t.type == "distance")
+      t.pair = pair(in_.require(node, "pair", key + ".pair", "[A, B]"), key + ".pair", true);
+    if (node["margin"]) t.margin = in_.nonNegative(node["margin"], key + ".margin");
+    return t;
+  }
+
+  Condition condition(const YAML::Node& node, const std::string& key) const {
+    in_.onlyKeys(node, key, {"time", "after", "delay", "error_below", "distance_below", "event"});
+    Condition c;
+    if (node["time"]) {
+      c.kind = Condition::Kind::Time;
+      c.value = in_.nonNegative(node["time"], key + ".time");
+    } else if (node["after"]) {
+      c.kind = Condition::Kind::After;
+      c.name = in_.text(node["after"], key + ".after");
+      if (node["delay"]) c.value = in_.nonNegative(node["delay"], key + ".delay");
+    } else if (const auto e = node["error_below"]) {
+      c.kind = Condition::Kind::ErrorBelow;
+      in_.onlyKeys(e, key + ".error_below", {"task", "value"});
+      c.name = in_.text(in_.require(e, "task", key + ".error_below.task", "a task name"),
+                        key + ".error_below.task");
+      c.value = in_.nonNegative(in_.require(e, "value", key + ".error_below.value", "a number"),
+                                key + ".error_below.value");
+    } else if (const auto d = node["distance_below"]) {
+      c.kind = Condition::Kind::DistanceBelow;
+      in_.onlyKeys(d, key + ".distance_below", {"pair", "value"});
+      c.pair = pair(in_.require(d, "pair", key + ".distance_below.pair", "[A, B]"),
+                    key + ".distance_below.pair", true);
+      c.value = in_.number(in_.require(d, "value", key + ".distance_below.value", "a number"),
+                           key + ".distance_below.value");
+    } else if (node["event"]) {
+      c.kind = Condition::Kind::Event;
+      c.name = in_.text(node["event"], key + ".event");
+    } else {
+      in_.fail(node, key, "expected time, after, error_below, distance_below or event");
+    }
+    return c;
+  }
+
+  Action action(const YAML::Node& node, const std::string& key) const {
+    if (node.IsScalar() && node.Scalar() == "walk") {
+      Action a;
+      a.kind = Action::Kind::Walk;
+      return a;
+    }
+    if (!node.IsMap() || node.size() != 1)
+      in_.fail(node, key, "expected one of push, remove, update, move_target, set_level, "
+                          "add_obstacle, move_obstacle, remove_obstacle, fault, walk");
+    const std::string verb = node.begin()->first.as<std::string>();
+    const YAML::Node v = node.begin()->second;
+    const std::string k = key + "." + verb;
+    Action a;
+    a.line = node.Mark().line + 1;
+    if (verb == "push") {
+      a.kind = Action::Kind::Push;
+      a.task = task(v, k);
+    } else if (verb == "remove") {
+      a.kind = Action::Kind::Remove;
+      a.name = in_.text(v, k);
+    } else if (verb == "update" || verb == "move_target") {
+      a.kind = verb == "update" ? Action::Kind::Update : Action::Kind::MoveTarget;
+      in_.onlyKeys(v, k, {"name", "gain", "target"});
+      a.name = in_.text(in_.require(v, "name", k + ".name", "a task name"), k + ".name");
+      if (v["gain"]) a.gain = in_.nonNegative(v["gain"], k + ".gain");
+      if (v["target"]) a.target = target(v["target"], k + ".target");
+    } else if (verb == "set_level") {
+      a.kind = Action::Kind::SetLevel;
+      in_.onlyKeys(v, k, {"name", "level"});
+      a.name = in_.text(in_.require(v, "name", k + ".name", "a task name"), k + ".name");
+      a.level = static_cast<int>(
+          in_.integer(in_.require(v, "level", k + ".level", "a level"), k + ".level", 0, 63));
+    } else if (verb == "add_obstacle") {
+      a.kind = Action::Kind::AddObstacle;
+      // Same fields as proximity.obstacles entries; read through a one-entry deployment section.
+      in_.onlyKeys(v, k, {"name", "shape", "radius", "length", "size", "points", "frame", "pose",
+                          "activation_distance"});
+      a.obstacle.name = in_.text(in_.require(v, "name", k + ".name", "a name"), k + ".name");
+      a.obstacle.shape = "sphere";
+      a.obstacle.radius = in_.positive(in_.require(v, "radius", k + ".radius", "a radius (m)"),
+                                       k + ".radius", "m");
+      if (v["shape"] && in_.text(v["shape"], k + ".shape") != "sphere")
+        in_.fail(v["shape"], k + ".shape", "scenarios add spheres; declare other shapes in the "
+                                           "deployment's proximity.obstacles");
+      a.obstacle.pose << 0, 0, 0, 0, 0, 0, 1;
+      if (v["pose"]) a.obstacle.pose.head<3>() = in_.vector3(v["pose"], k + ".pose");
+      if (v["activation_distance"])
+        a.obstacle.activation_distance =
+            in_.nonNegative(v["activation_distance"], k + ".activation_distance");
+    } else if (verb == "move_obstacle") {
+      a.kind = Action::Kind::MoveObstacle;
+      in_.onlyKeys(v, k, {"name", "position"});
+      a.name = in_.text(in_.require(v, "name", k + ".name", "a name"), k + ".name");
+      a.position = in_.vector3(in_.require(v, "position", k + ".position", "[x, y, z]"),
+                               k + ".position");
+    } else if (verb == "remove_obstacle") {
+      a.kind = Action::Kind::RemoveObstacle;
+      a.name = in_.text(v, k);
+    } else if (verb == "fault") {
+      a.kind = Action::Kind::Fault;
+      in_.onlyKeys(v, k, {"input", "kind", "for"});
+      const std::string input = in_.text(in_.require(v, "input", k + ".input", "proximity or state"),
+                                         k + ".input");
+      if (input == "proximity") a.fault.input = FaultSpec::Input::Proximity;
+      else if (input == "state") a.fault.input = FaultSpec::Input::State;
+      else in_.fail(v["input"], k + ".input", "'" + input + "'; expected proximity or state");
+      const std::string kind = in_.text(in_.require(v, "kind", k + ".kind", "stale or nan"),
+                                        k + ".kind");
+      if (kind == "stale") a.fault.kind = FaultSpec::Kind::Stale;
+      else if (kind == "nan") a.fault.kind = FaultSpec::Kind::NaN;
+      else in_.fail(v["kind"], k + ".kind", "'" + kind + "'; expected stale or nan");
+      if (v["for"]) a.fault.duration = in_.positive(v["for"], k + ".for", "s");
+    } else if (verb == "walk") {
+      a.kind = Action::Kind::Walk;
+      in_.onlyKeys(v, k, {"steps", "length", "duration", "height", "left_foot", "right_foot", "com"});
+      if (v["steps"]) a.walk.steps = static_cast<int>(in_.integer(v["steps"], k + ".steps", 1, 100));
+      if (v["length"]) a.walk.length = in_.number(v["length"], k + ".length");
+      if (v["duration"]) a.walk.duration = in_.positive(v["duration"], k + ".duration", "s");
+      if (v["height"]) a.walk.height = in_.nonNegative(v["height"], k + ".height");
+      if (v["left_foot"]) a.walk.left_foot = in_.text(v["left_foot"], k + ".left_foot");
+      if (v["right_foot"]) a.walk.right_foot = in_.text(v["right_foot"], k + ".right_foot");
+      if (v["com"]) a.walk.com = in_.text(v["com"], k + ".com");
+    } else {
+      in_.fail(node, key, "unknown action '" + verb + "'; expected push, remove, update, "
+                          "move_target, set_level, add_obstacle, move_obstacle, remove_obstacle, "
+                          "fault or walk");
+    }
+    return a;
+  }
+
+ private:
+  const YamlReader& in_;
+  const System& sys_;
+};
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path, const System& system) {
+  const YAML::Node root = YamlReader::loadFile(path, "scenario file");
+  const YamlReader in(path);
+  in.onlyKeys(root, "", {"name", "description", "duration", "tasks", "steps", "success", "watch"});
+  const ScenarioReader read(in, system);
+  Scenario s;
+  s.path = path;
+  s.name = root["name"] ? in.text(root["name"], "name") : path;
+  if (root["duration"]) s.duration = in.positive(root["duration"], "duration", "s");
+  std::set<std::string> names;  // every task name the file defines
+  if (const auto t = root["tasks"]) {
+    if (!t.IsSequence()) in.fail(t, "tasks", "expected a list of tasks");
+    int i = 0;
+    for (const auto& item : t) {
+      s.tasks.push_back(read.task(item, "tasks[" + std::to_string(i++) + "]"));
+      if (!names.insert(s.tasks.back().name).second)
+        in.fail(item, "tasks", "task name '" + s.tasks.back().name + "' used twice");
+    }
+  }
+  std::set<std::string> step_names;
+  if (const auto st = root["steps"]) {
+    if (!st.IsSequence()) in.fail(st, "steps", "expected a list of steps");
+    int i = 0;
+    for (const auto& item : st) {
+      const std::string key = "steps[" + std::to_string(i++) + "]";
+      in.onlyKeys(item, key, {"name", "when", "do"});
+      Step step;
+      step.line = item.Mark().line + 1;
+      step.name = item["name"] ? in.text(item["name"], key + ".name") : key;
+      step.when = read.condition(in.require(item, "when", key + ".when", "a condition"), key + ".when");
+      if (step.when.kind == Condition::Kind::After && !step_names.count(step.when.name))
+        in.fail(item["when"], key + ".when.after", "no earlier step '" + step.when.name + "'");
+      const YAML::Node actions = in.require(item, "do", key + ".do", "a list of actions");
+      if (!actions.IsSequence()) in.fail(actions, key + ".do", "expected a list of actions");
+      int j = 0;
+      for (const auto& a : actions) {
+        step.actions.push_back(read.action(a, key + ".do[" + std::to_string(j++) + "]"));
+        const Action& act = step.actions.back();
+        if (act.kind == Action::Kind::Push) names.insert(act.task.name);
+        const bool names_task = act.kind == Action::Kind::Remove || act.kind == Action::Kind::Update ||
+                                act.kind == Action::Kind::MoveTarget || act.kind == Action::Kind::SetLevel;
+        if (names_task && !names.count(act.name))
+          in.fail(a, key + ".do", "no task '" + act.name + "' defined before this step");
+      }
+      if (step.when.kind == Condition::Kind::ErrorBelow && !names.count(step.when.name))
+        in.fail(item["when"], key + ".when.error_below.task", "no task '" + step.when.name + "'");
+      step_names.insert(step.name);
+      s.steps.push_back(std::move(step));
+    }
+  }
+  if (const auto su = root["success"]) {
+    if (!su.IsSequence()) in.fail(su, "success", "expected a list of clauses");
+    for (const auto& item : su) {
+      SuccessClause c;
+      if (item.IsScalar() && item.Scalar() == "no_collision") {
+        c.kind = SuccessClause::Kind::NoCollision;
+      } else if (item.IsMap() && item["error_below"]) {
+        c.kind = SuccessClause::Kind::ErrorBelow;
+        const auto e = item["error_below"];
+        c.name = in.text(in.require(e, "task", "success.error_below.task", "a task"), "success.error_below.task");
+        if (!names.count(c.name)) in.fail(e, "success.error_below.task", "no task '" + c.name + "'");
+        c.value = in.nonNegative(in.require(e, "value", "success.error_below.value", "a number"),
+                                 "success.error_below.value");
+      } else if (item.IsMap() && item["reached"]) {
+        c.kind = SuccessClause::Kind::Reached;
+        c.name = in.text(item["reached"], "success.reached");
+        if (!step_names.count(c.name)) in.fail(item, "success.reached", "no step '" + c.name + "'");
+      } else if (item.IsMap() && item["distance_above"]) {
+        c.kind = SuccessClause::Kind::DistanceAbove;
+        const auto d = item["distance_above"];
+        c.pair = read.pair(in.require(d, "pair", "success.distance_above.pair", "[A, B]"),
+                           "success.distance_above.pair", true);
+        c.value = in.number(in.require(d, "value", "success.distance_above.value", "a number"),
+                            "success.distance_above.value");
+      } else {
+        in.fail(item, "success", "expected no_collision, error_below, reached or distance_above");
+      }
+      s.success.push_back(c);
+    }
+  }
+  if (const auto w = root["watch"]) {
+    if (!w.IsSequence()) in.fail(w, "watch", "expected a list of pairs [A, B]");
+    for (const auto& item : w)
+      s.watch.push_back(read.pair(item, "watch", true));
+  }
+  return s;
+}
+
+}  // namespace clearance::sequencer

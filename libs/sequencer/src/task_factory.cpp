@@ -1,0 +1,131 @@
+#include "clearance/sequencer/task_factory.hpp"
+
+#include <stdexcept>
+
+#include "clearance/model/kinematics.hpp"
+
+namespace clearance::sequencer {
+namespace {
+
+const config::ControlConfig& controlConfig(const TaskBuildContext& c) {
+  return c.system->deployment().control;
+}
+
+}  // namespace
+
+Eigen::Vector3d targetPoint(const TargetSpec& t, const Eigen::Vector3d& current,
+                            const TaskBuildContext& c) {
+  switch (t.kind) {
+    case TargetSpec::Kind::Current:
+    case TargetSpec::Kind::Reference: return current;
+    case TargetSpec::Kind::Offset: return current + t.position;
+    case TargetSpec::Kind::Absolute: return t.position;
+    case TargetSpec::Kind::Frame:
+      return c.kinematics->link_position[static_cast<std::size_t>(t.link)];
+    case TargetSpec::Kind::Obstacle: {
+      const auto& set = *c.system->setup.obstacles;
+      const int slot = set.find(t.name);
+      if (slot < 0) throw std::invalid_argument("target: no obstacle '" + t.name + "' in the scene");
+      const proximity::Obstacle& o = *set.slot(slot);
+      Eigen::Isometry3d pose = o.pose;
+      if (o.link >= 0) {
+        Eigen::Isometry3d link = Eigen::Isometry3d::Identity();
+        link.linear() = c.kinematics->link_rotation[static_cast<std::size_t>(o.link)];
+        link.translation() = c.kinematics->link_position[static_cast<std::size_t>(o.link)];
+        pose = link * pose;
+      }
+      return pose.translation();
+    }
+  }
+  return current;
+}
+
+void applyTarget(control::Task& task, const TargetSpec& target, const TaskBuildContext& c) {
+  if (auto* f = dynamic_cast<control::FrameTask*>(&task)) {
+    const Eigen::Vector3d p = targetPoint(target, f->targetPosition(), c);
+    f->setTarget(p, target.rotation ? *target.rotation : f->targetRotation());
+  } else if (auto* m = dynamic_cast<control::CenterOfMassTask*>(&task)) {
+    m->setTarget(targetPoint(target, m->targetPosition(), c));
+  } else if (auto* g = dynamic_cast<control::GazeTask*>(&task)) {
+    g->setTarget(targetPoint(target, g->target(), c));
+  } else if (auto* p = dynamic_cast<control::PostureTask*>(&task)) {
+    p->setTarget(target.kind == TargetSpec::Kind::Reference ? c.reference : *c.q);
+  } else {
+    throw std::invalid_argument(std::string("a ") + task.type() + " task has no target to move");
+  }
+}
+
+std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildContext& c) {
+  const model::Model& m = c.system->model();
+  const config::ControlConfig& cc = controlConfig(c);
+  const double gain = s.gain.value_or(cc.lambda);
+  if (s.type == "frame" || s.type == "position" || s.type == "orientation") {
+    auto task = std::make_unique<control::FrameTask>(s.name, m, s.link, s.axes, gain, s.offset,
+                                                     s.reference_link);
+    control::TaskContext ctx;
+    ctx.model = &m;
+    ctx.kinematics = c.kinematics;
+    ctx.q = c.q;
+    task->update(ctx);  // current pose
+    Eigen::Vector3d p = task->position();
+    Eigen::Matrix3d R = task->rotation();
+    if (s.reference_link >= 0) {
+      // Current pose in the reference link's frame.
+      const Eigen::Matrix3d& Rr = c.kinematics->link_rotation[static_cast<std::size_t>(s.reference_link)];
+      const Eigen::Vector3d& pr = c.kinematics->link_position[static_cast<std::size_t>(s.reference_link)];
+      p = Rr.transpose() * (p - pr);
+      R = Rr.transpose() * R;
+    }
+    task->setTarget(p, R);
+    if (s.target.kind != TargetSpec::Kind::Current) applyTarget(*task, s.target, c);
+    return task;
+  }
+  if (s.type == "com") {
+    std::array<bool, 3> axes = {s.axes[0], s.axes[1], s.axes[2]};
+    auto task = std::make_unique<control::CenterOfMassTask>(s.name, m, axes, gain);
+    task->setTarget(model::centerOfMass(m, *c.kinematics));
+    if (s.target.kind != TargetSpec::Kind::Current) applyTarget(*task, s.target, c);
+    return task;
+  }
+  if (s.type == "posture") {
+    return std::make_unique<control::PostureTask>(
+        s.name, m, s.joints, gain,
+        s.target.kind == TargetSpec::Kind::Current ? Eigen::VectorXd(*c.q) : c.reference);
+  }
+  if (s.type == "gaze") {
+    auto task = std::make_unique<control::GazeTask>(s.name, m, s.link, s.axis, gain);
+    task->setTarget(targetPoint(s.target, Eigen::Vector3d::Zero(), c));
+    return task;
+  }
+  if (s.type == "joint_limits")
+    return std::make_unique<control::JointLimitTask>(s.name, m, s.gain.value_or(cc.kappa),
+                                                     s.margin.value_or(cc.joint_limit_margin));
+  if (s.type == "collision") {
+    control::CollisionTask::Settings settings;
+    settings.form = s.form;
+    settings.rows = s.rows.value_or(cc.collision_rows);
+    settings.gain = s.gain.value_or(cc.collision_gain);
+    settings.max_acceleration = cc.max_acceleration;
+    const PairLayout& layout = c.system->layout;
+    auto task = std::make_unique<control::CollisionTask>(s.name, m.nv, layout.capacity(), settings);
+    std::vector<char> use(static_cast<std::size_t>(layout.capacity()), 0);
+    for (int k = 0; k < layout.capacity(); ++k) {
+      const bool obstacle = layout.isObstacleKey(static_cast<control::PairKey>(k));
+      use[static_cast<std::size_t>(k)] =
+          s.pairs == "all" || (s.pairs == "self" && !obstacle) || (s.pairs == "obstacles" && obstacle);
+    }
+    task->setPairFilter(std::move(use));
+    return task;
+  }
+  if (s.type == "distance") {
+    const PairRef& p = *s.pair;
+    const int pair = c.system->selfPair(p.body_a, p.body_b);
+    if (pair < 0) throw std::invalid_argument("distance task '" + s.name + "': pair " + p.label +
+                                              " is not checked");
+    return std::make_unique<control::DistanceTask>(s.name, m.nv, c.system->layout.selfKey(pair),
+                                                   s.distance_target, gain);
+  }
+  throw std::invalid_argument("unknown task type '" + s.type + "'");
+}
+
+}  // namespace clearance::sequencer
