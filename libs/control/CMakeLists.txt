@@ -5,3 +5,8 @@ add_library(clearance_control ${CLEARANCE_CONTROL_SOURCES})
 add_library(clearance::control ALIAS clearance_control)
 target_include_directories(clearance_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(clearance_control PUBLIC clearance_model Eigen3::Eigen PRIVATE clearance_warnings)
+# DESIGN.md: control consumes proximity results through its own value type, never the engine.
+get_target_property(_control_links clearance_control LINK_LIBRARIES)
+if(_control_links MATCHES "clearance_proximity|clearance_geometry")
+  message(FATAL_ERROR "clearance_control must link clearance_model only, not ${_control_links}")
+endif()

@@ -51,8 +51,9 @@ struct DampingSettings {
   double threshold = 1e-3;
   double damping = 1e-3;
   /// Singular values below this (relative to the level's largest, at least 1) are structural
-  /// zeros: the Gram matrix squares σ, so values under ~1e-8 are rounding noise of the projector.
-  double rank_tolerance = 1e-6;
+  /// zeros: the Gram matrix squares σ, so values of a few 1e-9 are rounding noise of the
+  /// projector (measured in over-constrained stacks); 1e-6 made real σ = 1e-6 jump to zero.
+  double rank_tolerance = 1e-7;
 };
 
 /// Eq. 4-5: q̇_i = q̇_{i-1} + (J_i P_{i-1})⁺ (r_i − J_i q̇_{i-1}),  P_i = P_{i-1} − (J_i P_{i-1})⁺ J_i P_{i-1}.

@@ -1,0 +1,753 @@
+// The controller on the default humanoid (floating base), in closed loop with a simulated robot
+// that integrates the command: transitions at a push and a removal, the safety ramp and its
+// resumption, the input checks, joint-limit avoidance above a full-rank posture, and the distance
+// and collision tasks on synthetic distance samples.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "clearance/control/controller.hpp"
+#include "clearance/control/tasks.hpp"
+#include "clearance/model/kinematics.hpp"
+#include "clearance/model/urdf_loader.hpp"
+#include "robots.hpp"
+
+namespace clearance {
+namespace {
+
+using control::Controller;
+using control::ControllerSettings;
+using control::DistanceSample;
+using control::ProximityInput;
+using control::SafetyState;
+using control::Transition;
+using Eigen::VectorXd;
+
+const model::Model& humanoid() {
+  static const model::Model m = [] {
+    model::LoadOptions options;
+    options.floating_base = true;
+    options.load_geometry = false;
+    return model::loadUrdf(testing::defaultHumanoid().urdf, options).model;
+  }();
+  return m;
+}
+
+int qIndex(const model::Model& m, const std::string& joint) {
+  const int j = m.jointIndex(joint);
+  EXPECT_GE(j, 0) << joint;
+  return j < 0 ? 0 : m.joints[static_cast<std::size_t>(j)].q_index;
+}
+
+/// Bent knees, arms slightly out: a stance away from singularities.
+VectorXd stance(const model::Model& m) {
+  VectorXd q = m.neutralConfiguration();
+  for (const char* side : {"r", "l"}) {
+    const std::string s(side);
+    q[qIndex(m, s + "_hip_p_joint")] = -0.4;
+    q[qIndex(m, s + "_knee_joint")] = 0.8;
+    q[qIndex(m, s + "_ankle_p_joint")] = -0.4;
+    q[qIndex(m, s + "_elbow_joint")] = -0.6;
+  }
+  q[qIndex(m, "r_shoulder_r_joint")] = -0.3;
+  q[qIndex(m, "l_shoulder_r_joint")] = 0.3;
+  return q;
+}
+
+/// Every joint at the middle of its limits (inside every joint-limit threshold).
+VectorXd midRange(const model::Model& m) {
+  VectorXd q = m.neutralConfiguration();
+  for (const model::Joint& j : m.joints)
+    if (j.q_index >= 0 && j.type != model::JointType::Floating && std::isfinite(j.lower) &&
+        std::isfinite(j.upper))
+      q[j.q_index] = 0.5 * (j.lower + j.upper);
+  return q;
+}
+
+ControllerSettings settingsFor(Transition transition = Transition::Task) {
+  ControllerSettings s;
+  s.max_rows = 40;  // the humanoid's full posture has nv − 6 rows
+  s.transition = transition;
+  return s;
+}
+
+constexpr int kPairCapacity = 8;
+
+/// The simulated robot: sends its state, integrates the command.
+struct Sim {
+  const model::Model& m;
+  double dt;
+  VectorXd q;
+  std::uint64_t seq = 1;
+
+  ProximityInput noDistances() const {
+    ProximityInput p;
+    p.valid = true;
+    p.state_seq = seq;
+    p.count = 0;
+    return p;
+  }
+  /// One cycle; `sent_q` replaces the state the controller sees (e.g. corrupted).
+  const VectorXd& step(Controller& c, const ProximityInput& p, const VectorXd* sent_q = nullptr) {
+    control::StateInput s;
+    s.seq = seq;
+    s.q = sent_q ? sent_q : &q;
+    const VectorXd& v = c.step(s, p);
+    if (v.allFinite()) model::integrate(m, q, v, dt, q);
+    ++seq;
+    return v;
+  }
+  const VectorXd& step(Controller& c) { return step(c, noDistances()); }
+};
+
+/// Tasks of the humanoid's scenes, targets at the current pose unless moved.
+struct Scene {
+  const model::Model& m = humanoid();
+  VectorXd q0;
+  model::Data data{m};
+  explicit Scene(VectorXd q) : q0(std::move(q)) { model::forwardKinematics(m, data, q0); }
+
+  int link(const std::string& name) const {
+    const int l = m.linkIndex(name);
+    EXPECT_GE(l, 0) << name;
+    return l;
+  }
+  std::unique_ptr<control::FrameTask> frame(const std::string& name, const std::string& link_name,
+                                            control::AxisMask axes, double gain,
+                                            const Eigen::Vector3d& move = Eigen::Vector3d::Zero()) {
+    const int l = link(link_name);
+    auto t = std::make_unique<control::FrameTask>(name, m, l, axes, gain);
+    t->setTarget(data.link_position[static_cast<std::size_t>(l)] + move,
+                 data.link_rotation[static_cast<std::size_t>(l)]);
+    return t;
+  }
+  std::unique_ptr<control::CenterOfMassTask> com(const Eigen::Vector3d& move, double gain) {
+    auto t = std::make_unique<control::CenterOfMassTask>(
+        "com", m, std::array<bool, 3>{true, true, false}, gain);
+    t->setTarget(model::centerOfMass(m, data) + move);
+    return t;
+  }
+  std::unique_ptr<control::PostureTask> posture(const VectorXd& target, double gain) {
+    return std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, gain, target);
+  }
+  /// Feet fixed (level 0), the CoM moving a little (level 1), a posture moving the arms (level 3).
+  void standard(Controller& c) {
+    c.push(frame("left_foot", "l_ankle_r_link", control::kAllAxes, 5.0), 0);
+    c.push(frame("right_foot", "r_ankle_r_link", control::kAllAxes, 5.0), 0);
+    c.push(com(Eigen::Vector3d(0.02, 0.01, 0), 2.0), 1);
+    VectorXd target = q0;
+    target[qIndex(m, "l_shoulder_p_joint")] -= 0.5;
+    target[qIndex(m, "r_shoulder_y_joint")] += 0.4;
+    target[qIndex(m, "chest_y_joint")] += 0.2;
+    c.push(posture(target, 2.0), 3);
+  }
+  Eigen::Vector3d linkPosition(const VectorXd& q, const std::string& name) {
+    model::forwardKinematics(m, data, q);
+    return data.link_position[static_cast<std::size_t>(link(name))];
+  }
+};
+
+double inf(const VectorXd& v) {
+  return v.lpNorm<Eigen::Infinity>();
+}
+
+// ---------------------------------------------------------------------------------------------
+// (a) A push mid-motion.
+
+struct PushRun {
+  double reported = 0, measured = 0, plain = 0, max_step_after = 0, max_step_before = 0;
+  double feet_drift = 0, hand_error_start = 0, hand_error_end = 0;
+  double violation = 0;
+};
+
+PushRun pushMidMotion(Transition transition) {
+  Scene scene(stance(humanoid()));
+  const ControllerSettings settings = settingsFor(transition);
+  Controller c(scene.m, settings, kPairCapacity);
+  scene.standard(c);
+  auto hand = scene.frame("right_hand", "r_wrist_link", control::kPositionAxes, 3.0,
+                          Eigen::Vector3d(0.12, -0.06, 0.10));
+  Sim sim{scene.m, settings.dt, scene.q0};
+  const Eigen::Vector3d left0 = scene.linkPosition(sim.q, "l_ankle_r_link");
+  PushRun run;
+  VectorXd prev = VectorXd::Zero(scene.m.nv);
+  for (int k = 0; k < 60; ++k) {
+    sim.step(c);
+    if (k > 20) run.max_step_before = std::max(run.max_step_before, inf(c.command() - prev));
+    prev = c.command();
+  }
+  EXPECT_GT(inf(prev), 0.05) << "the robot should be moving when the task is pushed";
+  auto* hand_task = hand.get();
+  c.push(std::move(hand), 2);
+  sim.step(c);
+  EXPECT_TRUE(c.report().stack_changed);
+  run.reported = c.report().dq_jump;
+  run.plain = c.report().plain_jump;
+  run.measured = inf(c.command() - prev);
+  run.hand_error_start = hand_task->errorNorm();
+  prev = c.command();
+  for (int k = 0; k < 200; ++k) {
+    sim.step(c);
+    run.max_step_after = std::max(run.max_step_after, inf(c.command() - prev));
+    run.violation = std::max(run.violation, c.report().priority_violation);
+    prev = c.command();
+    EXPECT_EQ(c.safety(), SafetyState::Running);
+    run.feet_drift =
+        std::max(run.feet_drift, (scene.linkPosition(sim.q, "l_ankle_r_link") - left0).norm());
+  }
+  run.hand_error_end = hand_task->errorNorm();
+  return run;
+}
+
+TEST(ControllerTransitions, PushMidMotionTaskTransitionIsSmoothPlainJumps) {
+  const double bound = 20 * 0.005;
+  const PushRun task = pushMidMotion(Transition::Task);
+  const PushRun plain = pushMidMotion(Transition::Plain);
+  std::cout << "push: Task dq_jump " << task.reported << " (measured " << task.measured
+            << ", eq. 4 would jump " << task.plain << "), worst step after " << task.max_step_after
+            << " (before " << task.max_step_before << "), priority violation " << task.violation
+            << ", foot drift " << task.feet_drift << "; Plain dq_jump " << plain.reported
+            << ", worst step after " << plain.max_step_after << "\n";
+  EXPECT_LE(task.reported, bound);
+  EXPECT_LE(task.measured, bound);
+  EXPECT_LE(task.max_step_after, bound);
+  EXPECT_GT(task.plain, bound) << "the push should change the eq. 4 solution noticeably";
+  EXPECT_GT(plain.reported, bound);
+  EXPECT_GT(plain.reported, 5 * task.reported);
+  EXPECT_NEAR(plain.reported, plain.measured, 1e-12);
+  // The pushed task works and the feet (level 0) hold during the transition.
+  EXPECT_LT(task.hand_error_end, 0.2 * task.hand_error_start);
+  EXPECT_LT(task.feet_drift, 1e-3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// (b) A removal mid-motion.
+
+struct RemoveRun {
+  double reported = 0, measured = 0, plain = 0, max_step_after = 0;
+};
+
+RemoveRun removeMidMotion(Transition transition) {
+  Scene scene(stance(humanoid()));
+  const ControllerSettings settings = settingsFor(transition);
+  Controller c(scene.m, settings, kPairCapacity);
+  scene.standard(c);
+  c.push(scene.frame("right_hand", "r_wrist_link", control::kPositionAxes, 2.0,
+                     Eigen::Vector3d(0.25, -0.1, 0.2)),
+         2);
+  Sim sim{scene.m, settings.dt, scene.q0};
+  for (int k = 0; k < 120; ++k)
+    sim.step(c);
+  VectorXd prev = c.command();
+  EXPECT_TRUE(c.remove("right_hand"));
+  EXPECT_FALSE(c.remove("right_hand"));
+  EXPECT_EQ(c.find("right_hand"), nullptr);
+  sim.step(c);
+  RemoveRun run;
+  EXPECT_TRUE(c.report().stack_changed);
+  run.reported = c.report().dq_jump;
+  run.plain = c.report().plain_jump;
+  run.measured = inf(c.command() - prev);
+  prev = c.command();
+  for (int k = 0; k < 200; ++k) {
+    sim.step(c);
+    run.max_step_after = std::max(run.max_step_after, inf(c.command() - prev));
+    prev = c.command();
+  }
+  return run;
+}
+
+TEST(ControllerTransitions, RemoveMidMotionJointBlendIsSmoothPlainJumps) {
+  const double bound = 20 * 0.005;
+  const RemoveRun plain = removeMidMotion(Transition::Plain);
+  std::cout << "remove: Plain dq_jump " << plain.reported << "\n";
+  EXPECT_GT(plain.reported, bound);
+  for (Transition t : {Transition::Task, Transition::Joint}) {
+    const RemoveRun run = removeMidMotion(t);
+    const char* name = t == Transition::Task ? "Task" : "Joint";
+    std::cout << "remove: " << name << " dq_jump " << run.reported << " (measured " << run.measured
+              << ", eq. 4 would jump " << run.plain << "), worst step after " << run.max_step_after
+              << "\n";
+    EXPECT_LE(run.reported, bound) << name;
+    EXPECT_LE(run.measured, bound) << name;
+    EXPECT_LE(run.max_step_after, bound) << name;
+    EXPECT_GT(run.plain, bound) << name;
+    EXPECT_GT(plain.reported, 5 * run.reported) << name;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// (c) The safety ramp and the resumption.
+
+enum class BadInput { ProximityStale, StateNaN, StateStale };
+
+class SafetyRamp : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(SafetyRamp, StopsWithinTheRampBoundedAndResumes) {
+  const BadInput bad = GetParam();
+  Scene scene(stance(humanoid()));
+  const ControllerSettings settings = settingsFor();
+  Controller c(scene.m, settings, kPairCapacity);
+  c.push(scene.frame("left_foot", "l_ankle_r_link", control::kAllAxes, 5.0), 0);
+  c.push(scene.frame("right_foot", "r_ankle_r_link", control::kAllAxes, 5.0), 0);
+  VectorXd target = scene.q0;
+  target[qIndex(scene.m, "l_shoulder_p_joint")] -= 0.8;
+  target[qIndex(scene.m, "r_shoulder_p_joint")] -= 0.8;
+  target[qIndex(scene.m, "neck_y_joint")] += 0.5;
+  c.push(scene.posture(target, 1.5), 1);
+  Sim sim{scene.m, settings.dt, scene.q0};
+  for (int k = 0; k < 60; ++k)
+    sim.step(c);
+  ASSERT_EQ(c.safety(), SafetyState::Running);
+  const double moving = inf(c.command());
+  EXPECT_GT(moving, 0.3) << "the robot should be moving when the fault comes";
+
+  const double bound = settings.max_acceleration * settings.dt + 1e-12;
+  const int bad_steps = 5;
+  VectorXd prev = c.command();
+  double worst_stop = 0, worst_resume = 0;
+  int fault_at = -1, zero_at = -1, holding_at = -1, resumed_at = -1;
+  const VectorXd held = sim.q;  // a stale state repeats its q as well as its number
+  const int ramp_steps = static_cast<int>(std::ceil(c.stopRamp() / settings.dt - 1e-9));
+  for (int k = 0; k < ramp_steps + 300; ++k) {
+    const bool faulty = k < bad_steps;
+    ProximityInput p = sim.noDistances();
+    VectorXd sent = sim.q;
+    if (faulty) {
+      switch (bad) {
+        case BadInput::ProximityStale:
+          p.state_seq = sim.seq - static_cast<std::uint64_t>(settings.staleness_states);
+          break;
+        case BadInput::StateNaN:
+          sent[qIndex(scene.m, "r_knee_joint")] = std::numeric_limits<double>::quiet_NaN();
+          break;
+        case BadInput::StateStale:
+          --sim.seq;  // the same state sequence number again
+          p.state_seq = sim.seq;
+          sent = held;
+          break;
+      }
+    }
+    const VectorXd& v = sim.step(c, p, &sent);
+    ASSERT_TRUE(v.allFinite()) << "step " << k;
+    const double change = inf(v - prev);
+    prev = v;
+    if (resumed_at < 0) {
+      worst_stop = std::max(worst_stop, change);
+      EXPECT_LE(change, bound) << "stopping, step " << k;
+    } else {
+      worst_resume = std::max(worst_resume, change);
+      EXPECT_LE(change, bound) << "resumed, step " << k;
+    }
+    if (fault_at < 0 && c.safety() != SafetyState::Running) fault_at = k;
+    if (zero_at < 0 && inf(v) == 0.0) zero_at = k;
+    if (holding_at < 0 && c.safety() == SafetyState::Holding) holding_at = k;
+    if (resumed_at < 0 && holding_at >= 0 && c.safety() == SafetyState::Running) resumed_at = k;
+    // While it stops, good inputs do not cut the ramp short.
+    if (holding_at < 0 && !faulty) {
+      EXPECT_EQ(c.safety(), SafetyState::Stopping) << "step " << k;
+    }
+  }
+  const control::Fault expected = bad == BadInput::ProximityStale ? control::Fault::ProximityStale
+                                  : bad == BadInput::StateNaN     ? control::Fault::StateInvalid
+                                                                  : control::Fault::StateStale;
+  EXPECT_EQ(c.lastFault(), expected) << control::faultName(c.lastFault());
+  std::cout << control::faultName(expected) << ": |q̇| " << moving << " at the fault, zero after "
+            << (zero_at - fault_at + 1) * settings.dt << " s (stopRamp " << c.stopRamp()
+            << " s), holding at " << (holding_at - fault_at + 1) * settings.dt
+            << " s, resumed at step " << resumed_at << "; worst step stopping " << worst_stop
+            << ", resumed " << worst_resume << " (bound " << bound << ")\n";
+  // The first bad input stops the robot, except a repeated state, which is stale only when
+  // staleness_states cycles old.
+  EXPECT_EQ(fault_at, bad == BadInput::StateStale ? settings.staleness_states - 1 : 0);
+  ASSERT_GE(zero_at, 0);
+  EXPECT_LE((zero_at - fault_at + 1) * settings.dt, c.stopRamp() + 1e-9);
+  EXPECT_GE(holding_at, 0);
+  ASSERT_GE(resumed_at, 0);
+  EXPECT_EQ(c.safety(), SafetyState::Running);
+  EXPECT_EQ(c.report().fault, control::Fault::None);
+  // It moves again after resuming.
+  EXPECT_GT(inf(c.command()), 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, SafetyRamp,
+                         ::testing::Values(BadInput::ProximityStale, BadInput::StateNaN,
+                                           BadInput::StateStale),
+                         [](const ::testing::TestParamInfo<BadInput>& p) {
+                           switch (p.param) {
+                             case BadInput::ProximityStale:
+                               return std::string("ProximityStale");
+                             case BadInput::StateNaN:
+                               return std::string("StateNaN");
+                             case BadInput::StateStale:
+                               return std::string("StateStale");
+                           }
+                           return std::string("?");
+                         });
+
+// ---------------------------------------------------------------------------------------------
+// (d) Invalid proximity samples stop the robot; valid ones do not.
+
+struct SampleCase {
+  std::string name;
+  bool invalid;
+  std::function<void(DistanceSample&, VectorXd&, ProximityInput&)> spoil;
+};
+
+TEST(ControllerInputs, InvalidProximitySamplesTriggerTheStop) {
+  const model::Model& m = humanoid();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<SampleCase> cases = {
+      {"valid exact sample", false, [](DistanceSample&, VectorXd&, ProximityInput&) {}},
+      {"culled sample without gradient", false,
+       [](DistanceSample& s, VectorXd&, ProximityInput&) {
+         s.exact = false;
+         s.gradient = nullptr;
+       }},
+      {"culled sample with a NaN gradient", false,
+       [nan](DistanceSample& s, VectorXd& g, ProximityInput&) {
+         s.exact = false;
+         g[7] = nan;
+       }},
+      {"pair key == capacity", true,
+       [](DistanceSample& s, VectorXd&, ProximityInput&) { s.pair = kPairCapacity; }},
+      {"pair key > capacity", true,
+       [](DistanceSample& s, VectorXd&, ProximityInput&) { s.pair = 1000; }},
+      {"NaN distance", true,
+       [nan](DistanceSample& s, VectorXd&, ProximityInput&) { s.distance = nan; }},
+      {"infinite distance", true,
+       [](DistanceSample& s, VectorXd&, ProximityInput&) {
+         s.distance = std::numeric_limits<double>::infinity();
+       }},
+      {"NaN activation", true,
+       [nan](DistanceSample& s, VectorXd&, ProximityInput&) { s.activation = nan; }},
+      {"NaN gradient", true, [nan](DistanceSample&, VectorXd& g, ProximityInput&) { g[7] = nan; }},
+      {"exact sample without gradient", true,
+       [](DistanceSample& s, VectorXd&, ProximityInput&) { s.gradient = nullptr; }},
+      {"count above capacity", true,
+       [](DistanceSample&, VectorXd&, ProximityInput& p) { p.count = kPairCapacity + 1; }},
+      {"no frame yet (valid = false)", true,
+       [](DistanceSample&, VectorXd&, ProximityInput& p) { p.valid = false; }},
+      {"frame from a future state", true,
+       [](DistanceSample&, VectorXd&, ProximityInput& p) { p.state_seq += 1; }},
+  };
+  for (const SampleCase& tc : cases) {
+    Scene scene(stance(m));
+    const ControllerSettings settings = settingsFor();
+    Controller c(m, settings, kPairCapacity);
+    scene.standard(c);
+    Sim sim{m, settings.dt, scene.q0};
+    std::vector<DistanceSample> samples(kPairCapacity + 1);
+    VectorXd g = VectorXd::Zero(m.nv);
+    g[10] = 0.3;
+    for (int k = 0; k < 20; ++k)
+      sim.step(c);
+    ASSERT_EQ(c.safety(), SafetyState::Running) << tc.name;
+    DistanceSample s;
+    s.pair = 2;
+    s.distance = 0.3;
+    s.activation = 0.05;
+    s.exact = true;
+    s.gradient = g.data();
+    ProximityInput p = sim.noDistances();
+    p.samples = samples.data();
+    p.count = 1;
+    tc.spoil(s, g, p);
+    samples[0] = s;
+    for (std::size_t i = 1; i < samples.size(); ++i) {
+      samples[i] = samples[0];
+      samples[i].pair = static_cast<control::PairKey>(i % kPairCapacity);
+      samples[i].distance = 0.5;
+    }
+    samples[0] = s;
+    const VectorXd before = c.command();
+    sim.step(c, p);
+    if (tc.invalid) {
+      EXPECT_EQ(c.report().fault, control::Fault::ProximityInvalid)
+          << tc.name << ": " << control::faultName(c.report().fault);
+      EXPECT_EQ(c.safety(), SafetyState::Stopping) << tc.name;
+      EXPECT_TRUE(c.command().allFinite()) << tc.name;
+      EXPECT_LE(inf(c.command() - before), settings.max_acceleration * settings.dt + 1e-12)
+          << tc.name;
+    } else {
+      EXPECT_EQ(c.report().fault, control::Fault::None)
+          << tc.name << ": " << control::faultName(c.report().fault);
+      EXPECT_EQ(c.safety(), SafetyState::Running) << tc.name;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// (e) Joint limits above a full-rank posture.
+
+struct LimitRun {
+  double max_q = -1e9, final_q = 0, other_error = 0;
+};
+
+LimitRun limitRun(bool with_limits, double kappa) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = midRange(m);
+  const ControllerSettings settings = settingsFor();
+  Controller c(m, settings, kPairCapacity);
+  const int elbow = m.jointIndex("r_elbow_joint");
+  const model::Joint& j = m.joints[static_cast<std::size_t>(elbow)];
+  VectorXd target = q0;
+  target[j.q_index] = j.upper + 0.2;  // beyond the limit, hence beyond the threshold
+  target[qIndex(m, "l_elbow_joint")] -= 0.3;
+  if (with_limits) c.push(std::make_unique<control::JointLimitTask>("limits", m, kappa, 0.1), 0);
+  c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 2.0, target), 1);
+  Sim sim{m, settings.dt, q0};
+  LimitRun run;
+  for (int k = 0; k < 1000; ++k) {
+    sim.step(c);
+    EXPECT_EQ(c.safety(), SafetyState::Running);
+    run.max_q = std::max(run.max_q, sim.q[j.q_index]);
+  }
+  run.final_q = sim.q[j.q_index];
+  run.other_error =
+      std::abs(sim.q[qIndex(m, "l_elbow_joint")] - target[qIndex(m, "l_elbow_joint")]);
+  return run;
+}
+
+TEST(ControllerJointLimits, LimitTaskAboveFullRankPostureKeepsTheJointInside) {
+  const model::Model& m = humanoid();
+  const model::Joint& j = m.joints[static_cast<std::size_t>(m.jointIndex("r_elbow_joint"))];
+  const double threshold = j.upper - 0.1 * (j.upper - j.lower);
+  const LimitRun free = limitRun(false, 0.0);
+  std::cout << "r_elbow_joint limits [" << j.lower << ", " << j.upper << "], threshold "
+            << threshold << "; posture alone: max " << free.max_q << "\n";
+  EXPECT_GT(free.final_q, threshold);
+  EXPECT_GT(free.max_q, j.upper);
+  for (double kappa : {1.0, 10.0}) {
+    const LimitRun run = limitRun(true, kappa);
+    std::cout << "  with JointLimitTask (κ " << kappa << "): max " << run.max_q << ", final "
+              << run.final_q << " (" << run.final_q - threshold << " past the threshold), "
+              << "other joint's posture error " << run.other_error << "\n";
+    EXPECT_LE(run.max_q, j.upper) << "κ " << kappa;
+    EXPECT_LT(run.max_q, threshold + 0.1 * (j.upper - threshold)) << "κ " << kappa;
+    // The posture still drives the other joints.
+    EXPECT_LT(run.other_error, 1e-3) << "κ " << kappa;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// (f) Distance and collision tasks on synthetic distance samples.
+
+/// A synthetic distance, linear in q: δ(q) = δ0 + g · (q ⊖ q0), g on the actuated columns.
+struct LinearDistance {
+  const model::Model& m;
+  VectorXd q0, g, dq;
+  double d0;
+  LinearDistance(const model::Model& m_, VectorXd q, double d, unsigned seed)
+      : m(m_), q0(std::move(q)), g(VectorXd::Zero(m_.nv)), dq(m_.nv), d0(d) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int v = 6; v < m.nv; ++v)
+      g[v] = u(rng);
+    g.normalize();
+  }
+  double at(const VectorXd& q) {
+    model::difference(m, q0, q, dq);
+    return d0 + g.dot(dq);
+  }
+};
+
+DistanceSample sampleAt(LinearDistance& d, const VectorXd& q, control::PairKey pair,
+                        double activation) {
+  DistanceSample s;
+  s.pair = pair;
+  s.distance = d.at(q);
+  s.activation = activation;
+  s.exact = true;
+  s.gradient = d.g.data();
+  return s;
+}
+
+TEST(ControllerDistances, DistanceTaskRegulatesASyntheticDistance) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = stance(m);
+  const ControllerSettings settings = settingsFor();
+  Controller c(m, settings, kPairCapacity);
+  LinearDistance dist(m, q0, 0.20, 5);
+  const double target = 0.15, gain = 2.0;
+  auto task = std::make_unique<control::DistanceTask>("distance", m.nv, 3, target, gain);
+  auto* distance_task = task.get();
+  c.push(std::move(task), 0);
+  c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, q0), 1);
+  Sim sim{m, settings.dt, q0};
+  std::vector<DistanceSample> samples(1);
+  double relation_error = 0.0;
+  int checked = 0;
+  for (int k = 0; k < 2400; ++k) {
+    samples[0] = sampleAt(dist, sim.q, 3, 0.05);
+    ProximityInput p = sim.noDistances();
+    p.samples = samples.data();
+    p.count = 1;
+    const double delta = samples[0].distance;
+    const VectorXd& v = sim.step(c, p);
+    ASSERT_EQ(c.safety(), SafetyState::Running);
+    EXPECT_NEAR(distance_task->distance(), delta, 1e-15);
+    // Once the start-up blend is over and while the row is far from singular (2|δ − α0| > 1e-3),
+    // the level asks exactly δ̇ = −(λ/2)(δ − α0).
+    if (c.time() > 2.2 && 2 * std::abs(delta - target) > 2e-3) {
+      relation_error =
+          std::max(relation_error, std::abs(dist.g.dot(v) + 0.5 * gain * (delta - target)));
+      ++checked;
+    }
+  }
+  const double final_error = std::abs(dist.at(sim.q) - target);
+  std::cout << "distance task: " << checked << " steps checked, worst |g·q̇ + λ/2 (δ − α0)| "
+            << relation_error << ", final |δ − α0| " << final_error << "\n";
+  EXPECT_GT(checked, 10);
+  EXPECT_LE(relation_error, 1e-9);
+  EXPECT_LT(final_error, 1e-3);
+  EXPECT_NEAR(distance_task->errorNorm(), std::abs(distance_task->distance() - target), 1e-15);
+}
+
+TEST(ControllerDistances, OldProximityFramesAreCorrectedToTheCurrentState) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = stance(m);
+  const ControllerSettings settings = settingsFor();
+  Controller c(m, settings, kPairCapacity);
+  VectorXd target = q0;
+  target.segment(7, m.nq - 7).array() += 0.3;
+  c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 2.0, target), 0);
+  LinearDistance dist(m, q0, 0.3, 8);
+  Sim sim{m, settings.dt, q0};
+  std::vector<VectorXd> history;
+  std::vector<DistanceSample> samples(1);
+  double worst = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    history.push_back(sim.q);            // history[seq - 1]
+    const int age = k < 10 ? 0 : k % 3;  // frames up to two states old
+    const std::uint64_t frame_seq = sim.seq - static_cast<std::uint64_t>(age);
+    samples[0] = sampleAt(dist, history[frame_seq - 1], 1, 0.05);
+    ProximityInput p = sim.noDistances();
+    p.state_seq = frame_seq;
+    p.samples = samples.data();
+    p.count = 1;
+    const double truth = dist.at(sim.q);
+    sim.step(c, p);
+    ASSERT_EQ(c.safety(), SafetyState::Running) << "step " << k;
+    ASSERT_EQ(c.correctedCount(), 1);
+    const double err = std::abs(c.correctedSamples()[0].distance - truth);
+    worst = std::max(worst, err);
+    EXPECT_LE(err, 1e-12) << "step " << k << ", frame " << age << " states old";
+  }
+  std::cout << "first-order correction of old frames (linear distance): worst error " << worst
+            << "\n";
+}
+
+struct CollisionRun {
+  double min_distance = 1e9, final_distance = 0, worst_step = 0;
+  int activated_at = -1, max_active = 0;
+};
+
+CollisionRun collisionRun(bool with_collision) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = stance(m);
+  const ControllerSettings settings = settingsFor();
+  Controller c(m, settings, kPairCapacity);
+  LinearDistance dist(m, q0, 0.10, 11);
+  const double activation = 0.05;
+  control::CollisionTask::Settings cs;
+  cs.rows = 2;
+  auto task = std::make_unique<control::CollisionTask>("collision", m.nv, kPairCapacity, cs);
+  auto* collision = task.get();
+  if (with_collision) c.push(std::move(task), 0);
+  // The posture pulls the distance down through the activation distance: q* = q0 − 0.3 g.
+  VectorXd tangent = -0.3 * dist.g, target(m.nq);
+  model::integrate(m, q0, tangent, 1.0, target);
+  c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, target), 1);
+  Sim sim{m, settings.dt, q0};
+  std::vector<DistanceSample> samples(3);
+  CollisionRun run;
+  VectorXd prev = VectorXd::Zero(m.nv);
+  for (int k = 0; k < 1200; ++k) {
+    samples[0] = sampleAt(dist, sim.q, 4, activation);
+    // A far pair, and a culled one (below α but not exact: its gradient is meaningless).
+    samples[1] = samples[0];
+    samples[1].pair = 5;
+    samples[1].distance = 1.0;
+    samples[2].pair = 6;
+    samples[2].distance = 0.01;
+    samples[2].activation = activation;
+    samples[2].exact = false;
+    samples[2].gradient = nullptr;
+    ProximityInput p = sim.noDistances();
+    p.samples = samples.data();
+    p.count = 3;
+    const VectorXd& v = sim.step(c, p);
+    EXPECT_EQ(c.safety(), SafetyState::Running);
+    if (k > 0) run.worst_step = std::max(run.worst_step, inf(v - prev));
+    prev = v;
+    const double d = dist.at(sim.q);
+    run.min_distance = std::min(run.min_distance, d);
+    if (with_collision) {
+      run.max_active = std::max(run.max_active, collision->activePairs());
+      if (run.activated_at < 0 && collision->activePairs() > 0) run.activated_at = k;
+    }
+  }
+  run.final_distance = dist.at(sim.q);
+  return run;
+}
+
+TEST(ControllerDistances, CollisionTaskHoldsTheActivationDistance) {
+  const control::CollisionTask::Settings cs;
+  const double activation = 0.05, hold = activation + 0.5 * cs.release;
+  const CollisionRun free = collisionRun(false);
+  const CollisionRun run = collisionRun(true);
+  std::cout << "collision task: activated at step " << run.activated_at << ", min δ "
+            << run.min_distance << " (α " << activation << "), final δ " << run.final_distance
+            << " (hold " << hold << "), worst step " << run.worst_step << "; without: final δ "
+            << free.final_distance << "\n";
+  EXPECT_LT(free.final_distance, activation - 0.1);
+  EXPECT_GT(run.activated_at, 0);
+  EXPECT_EQ(run.max_active, 1);  // neither the far pair nor the culled one
+  EXPECT_GT(run.min_distance, activation - 5e-3);
+  EXPECT_NEAR(run.final_distance, hold, 1e-4);
+  const ControllerSettings settings = settingsFor();
+  EXPECT_LE(run.worst_step, settings.max_acceleration * settings.dt + 1e-12);
+}
+
+TEST(ControllerDistances, CollisionRowsOverflowWhenMorePairsAreActive) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = stance(m);
+  const ControllerSettings settings = settingsFor();
+  Controller c(m, settings, kPairCapacity);
+  control::CollisionTask::Settings cs;
+  cs.rows = 1;
+  auto task = std::make_unique<control::CollisionTask>("collision", m.nv, kPairCapacity, cs);
+  auto* collision = task.get();
+  c.push(std::move(task), 0);
+  c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, q0), 1);
+  LinearDistance a(m, q0, 0.02, 1), b(m, q0, 0.03, 2);
+  Sim sim{m, settings.dt, q0};
+  std::vector<DistanceSample> samples(2);
+  samples[0] = sampleAt(a, sim.q, 1, 0.05);
+  samples[1] = sampleAt(b, sim.q, 2, 0.05);
+  ProximityInput p = sim.noDistances();
+  p.samples = samples.data();
+  p.count = 2;
+  sim.step(c, p);
+  EXPECT_EQ(collision->activePairs(), 2);
+  EXPECT_EQ(collision->overflow(), 1);
+  EXPECT_EQ(collision->overflowTotal(), 1);
+  // The single row holds the closer pair.
+  ASSERT_EQ(collision->rowsState().size(), 1u);
+  EXPECT_TRUE(collision->rowsState()[0].used);
+  EXPECT_EQ(collision->rowsState()[0].pair, 1u);
+}
+
+}  // namespace
+}  // namespace clearance

@@ -1,0 +1,225 @@
+// The contract of `clearance sim`, through the real binary ($CLEARANCE_CLI): scenario success,
+// continuity, the exponential decay of eq. 19, determinism, safety ramps, and bad input.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "shared_data.hpp"
+
+namespace clearance {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kMaxAcceleration = 20.0;  // the deployments' control.max_acceleration
+constexpr double kDt = 0.005;
+
+std::string deployment(const std::string& name) {
+  return testing::sourceDir() + "/config/deployments/" + name + ".yaml";
+}
+std::string scenario(const std::string& name) {
+  return testing::sourceDir() + "/config/scenarios/" + name + ".yaml";
+}
+
+struct Sim {
+  int exit_code;
+  json summary;
+  std::string output;
+};
+
+Sim runSim(const std::string& args) {
+  const auto r = testing::runCommand(testing::cliPath() + " sim --quiet " + args);
+  Sim s{r.exit_code, json(), r.output};
+  if (r.exit_code == 0 || r.exit_code == 1) s.summary = json::parse(r.output);
+  return s;
+}
+
+std::vector<std::map<std::string, std::string>> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) header.push_back(cell);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, std::string> row;
+    std::size_t i = 0;
+    for (std::string cell; std::getline(ls, cell, ',') && i < header.size(); ++i)
+      row[header[i]] = cell;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(SimCli, DistanceHeadGripperOnTheHumanoidDecaysExponentiallyWithoutCollision) {
+  const std::string out = testing::makeTempDir("sim-dhg");
+  const Sim s = runSim("--config " + deployment("humanoid") + " --out " + out);
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  const json& j = s.summary;
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_EQ(j["collisions"].get<int>(), 0);
+  EXPECT_EQ(j["limited_steps"].get<int>(), 0);
+  // The goal task's error falls by >= 90 %.
+  bool found = false;
+  for (const auto& t : j["tasks"])
+    if (t["name"] == "head_gripper") {
+      found = true;
+      EXPECT_LT(t["final_error"].get<double>(), 0.1 * t["initial_error"].get<double>());
+    }
+  EXPECT_TRUE(found);
+  // Least-squares slope of ln|δ − α0| from 5/μ after the push until |δ − α0| = 1e-4: −λ/2 (λ = 1).
+  const auto rows = readCsv(out + "/timeseries.csv");
+  const double push = 0.2, mu = 5.0, lambda = 1.0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+  int n = 0;
+  for (const auto& row : rows) {
+    const double t = std::stod(row.at("time"));
+    const std::string& e = row.at("error:head_gripper");
+    if (t < push + 5.0 / mu || e.empty()) continue;
+    const double err = std::stod(e);
+    if (err < 1e-4) break;
+    const double y = std::log(err);
+    sx += t, sy += y, sxx += t * t, sxy += t * y, syy += y * y;
+    ++n;
+  }
+  ASSERT_GT(n, 100);
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  const double r = (n * sxy - sx * sy) / std::sqrt((n * sxx - sx * sx) * (n * syy - sy * sy));
+  std::cout << "[ fit ] slope " << slope << " (λ/2 = " << lambda / 2 << "), R² " << r * r << "\n";
+  EXPECT_GE(slope, -0.55 * lambda);
+  EXPECT_LE(slope, -0.45 * lambda);
+  EXPECT_GE(r * r, 0.99);
+  // At every push the transition keeps q̇ continuous where the plain law jumps.
+  for (const auto& t : j["transitions"]) EXPECT_LE(t["dq_jump"].get<double>(), kMaxAcceleration * kDt);
+  for (const char* f : {"summary.json", "timeseries.csv", "distances.svg", "gradients.svg", "errors.svg"})
+    EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << f;
+}
+
+TEST(SimCli, PlainTransitionJumpsWhereTheBlendDoesNot) {
+  const Sim blended = runSim("--config " + deployment("humanoid"));
+  const Sim plain = runSim("--config " + deployment("humanoid") + " --transition plain");
+  ASSERT_EQ(blended.summary["transitions"].size(), plain.summary["transitions"].size());
+  const auto& tb = blended.summary["transitions"];
+  const auto& tp = plain.summary["transitions"];
+  for (std::size_t i = 0; i < tb.size(); ++i) {
+    EXPECT_LE(tb[i]["dq_jump"].get<double>(), kMaxAcceleration * kDt) << tb[i]["event"];
+    if (tp[i]["t"].get<double>() > 0) {  // the push mid-motion (t = 0 starts from rest)
+      EXPECT_GE(tp[i]["dq_jump"].get<double>(), 0.05) << tp[i]["event"];
+    }
+  }
+}
+
+TEST(SimCli, TwoRunsGiveIdenticalSummariesExceptTiming) {
+  Sim a = runSim("--config " + deployment("humanoid") + " --proximity-lag 2");
+  Sim b = runSim("--config " + deployment("humanoid") + " --proximity-lag 2");
+  for (Sim* s : {&a, &b}) {
+    s->summary.erase("solver_time_us");
+    s->summary.erase("proximity_time_us");
+  }
+  EXPECT_EQ(a.summary.dump(), b.summary.dump());
+  EXPECT_EQ(a.summary["collisions"].get<int>(), 0);
+}
+
+TEST(SimCli, FaultsRampTheCommandToZeroAndMotionResumes) {
+  const std::string out = testing::makeTempDir("sim-fault");
+  const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " +
+                       scenario("fault_resume") + " --out " + out);
+  ASSERT_TRUE(s.exit_code == 0 || s.exit_code == 1) << s.output;
+  const json& j = s.summary;
+  // The ramps and the resumptions change q̇ by no more than q̈_max·dt per step: every transition
+  // (each resumption is one) starts exactly where the command was. (The whole-run bound is not
+  // asserted: a joint-limit row entering its damped range still gives one 0.14 rad/s step.)
+  for (const auto& t : j["transitions"]) EXPECT_LE(t["dq_jump"].get<double>(), kMaxAcceleration * kDt);
+  EXPECT_EQ(j["collisions"].get<int>(), 0);
+  const double ramp = j["stop_ramp"].get<double>();
+  // Each fault: "stopping" then "holding" within the ramp, then "running" again.
+  std::vector<std::pair<double, std::string>> events;
+  for (const auto& e : j["safety"]) events.emplace_back(e["t"].get<double>(), e["what"].get<std::string>());
+  int stops = 0, resumes = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    if (events[i].second.rfind("stopping", 0) == 0) {
+      ++stops;
+      ASSERT_LT(i + 1, events.size());
+      EXPECT_EQ(events[i + 1].second.rfind("holding", 0), 0u) << events[i + 1].second;
+      EXPECT_LE(events[i + 1].first - events[i].first, ramp + 1e-9);
+    }
+    if (events[i].second == "running") ++resumes;
+  }
+  EXPECT_EQ(stops, 2);
+  EXPECT_EQ(resumes, 2);
+  EXPECT_TRUE(j["success"].get<bool>()) << j["success_report"];
+  // The command never carries a NaN: every q̇ norm in the series is finite.
+  for (const auto& row : readCsv(out + "/timeseries.csv"))
+    EXPECT_TRUE(std::isfinite(std::stod(row.at("qdot_norm"))));
+}
+
+std::string writeFile(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
+  const std::string dir = testing::makeTempDir("sim-bad");
+  const std::string bad_type = writeFile(dir, "type.yaml",
+                                         "name: x\ntasks:\n  - {name: a, type: reachh, level: 0}\n");
+  auto r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
+                                   " --scenario " + bad_type, true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("type.yaml:3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reachh"), std::string::npos) << r.output;
+
+  const std::string bad_role = writeFile(
+      dir, "role.yaml", "name: x\ntasks:\n  - {name: a, type: position, frame: tail, level: 0}\n");
+  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
+                              " --scenario " + bad_role, true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("'tail'"), std::string::npos) << r.output;
+
+  const std::string bad_pair = writeFile(
+      dir, "pair.yaml",
+      "name: x\ntasks:\n  - {name: a, type: distance, pair: [head, head], level: 0}\n");
+  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
+                              " --scenario " + bad_pair, true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("not checked"), std::string::npos) << r.output;
+
+  const std::string bad_field = writeFile(
+      dir, "field.yaml", "name: x\ntasks:\n  - {name: a, type: com, level: 0, gian: 2}\n");
+  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
+                              " --scenario " + bad_field, true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("gian"), std::string::npos) << r.output;
+
+  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
+                              " --proximity-lag 3", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("staleness"), std::string::npos) << r.output;
+
+  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
+                              " --event grasp", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("NAME@T"), std::string::npos) << r.output;
+
+  // A misspelt section is refused, not ignored.
+  std::ifstream in(deployment("humanoid"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("\ncontrol:"), 9, "\ncontroler:");
+  yaml.replace(yaml.find("../robots"), 9, testing::sourceDir() + "/config/robots");
+  yaml.replace(yaml.find("../scenarios"), 12, testing::sourceDir() + "/config/scenarios");
+  const std::string misspelt = writeFile(dir, "deploy.yaml", yaml);
+  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + misspelt, true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("controler"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace clearance
