@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <string_view>
 
 #include "clearance/model/kinematics.hpp"
 
@@ -15,9 +14,6 @@ using Clock = std::chrono::steady_clock;
 double microseconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::micro>(b - a).count();
 }
-
-/// Tasks that keep their own continuity at activation (the collision rows) take no eq. 7 term.
-bool ownsContinuity(const Task& task) { return std::string_view(task.type()) == "collision"; }
 
 }  // namespace
 
@@ -295,7 +291,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
         for (std::size_t i = 0; i < entries_.size(); ++i) {
           const Task& t = *entries_[i].task;
           const int m = t.rows();
-          if (ownsContinuity(t)) {
+          if (t.keepsOwnContinuity()) {
             offsets_[i].head(m).setZero();
             continue;
           }

@@ -12,6 +12,35 @@ LevelStack::LevelStack(int max_levels, int max_rows_, int nv_) : nv(nv_), max_ro
   }
 }
 
+ProjectionSolver::Eigensystem::Eigensystem(int m)
+    : tridiagonal(std::max(m, 1)),
+      solver(std::max(m, 1)),
+      diagonal(Eigen::VectorXd::Zero(m)),
+      subdiagonal(Eigen::VectorXd::Zero(std::max(m - 1, 0))),
+      workspace(Eigen::VectorXd::Zero(m)),
+      Q(Eigen::MatrixXd::Identity(m, m)),
+      values(Eigen::VectorXd::Zero(m)),
+      vectors(Eigen::MatrixXd::Identity(m, m)) {
+  if (m > 0) compute(Eigen::MatrixXd::Identity(m, m));  // sizes every internal buffer
+}
+
+void ProjectionSolver::Eigensystem::compute(const Eigen::MatrixXd& gram) noexcept {
+  const Eigen::Index m = gram.rows();
+  if (m == 1) {
+    values[0] = gram(0, 0);
+    vectors(0, 0) = 1.0;
+    return;
+  }
+  // G = Q T Qᵀ, T = Z Λ Zᵀ, so G = (Q Z) Λ (Q Z)ᵀ.
+  tridiagonal.compute(gram);
+  diagonal = tridiagonal.diagonal();
+  subdiagonal = tridiagonal.subDiagonal();
+  solver.computeFromTridiagonal(diagonal, subdiagonal, Eigen::ComputeEigenvectors);
+  tridiagonal.matrixQ().evalTo(Q, workspace);
+  values = solver.eigenvalues();
+  vectors.noalias() = Q * solver.eigenvectors();
+}
+
 ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping)
     : damping_(damping),
       P_(Eigen::MatrixXd::Identity(nv, nv)),
@@ -25,8 +54,6 @@ ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping
   for (int m = 0; m <= max_rows; ++m) {
     gram_[static_cast<std::size_t>(m)] = Eigen::MatrixXd::Zero(m, m);
     eigen_.emplace_back(m);
-    // A first decomposition sizes every internal buffer, so later ones allocate nothing.
-    if (m > 0) eigen_.back().compute(Eigen::MatrixXd::Identity(m, m));
   }
 }
 
@@ -53,8 +80,8 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     G.noalias() = A * A.transpose();
     auto& eig = eigen_[static_cast<std::size_t>(m)];
     eig.compute(G);
-    const Eigen::VectorXd& s2 = eig.eigenvalues();  // ascending, σ²
-    const Eigen::MatrixXd& U = eig.eigenvectors();
+    const Eigen::VectorXd& s2 = eig.values;  // ascending, σ²
+    const Eigen::MatrixXd& U = eig.vectors;
     const double largest = std::max(s2[m - 1], 0.0);
     const double zero = damping_.rank_tolerance * damping_.rank_tolerance * std::max(largest, 1.0);
     double min_sigma = 0.0;

@@ -92,12 +92,12 @@ class Run {
   SimResult run();
 
  private:
-  void push(const TaskSpec& spec, double t) {
+  void push(const TaskSpec& spec) {
     if (options_.no_avoidance && spec.type == "collision") return;
     auto task = buildTask(spec, build_);
     controller_->push(std::move(task), spec.level);
     updateAlwaysExact();
-    addTransition(t, "push " + spec.name);
+    noteStackEvent("push " + spec.name);
     levels_[spec.name] = spec.level;
   }
 
@@ -109,9 +109,9 @@ class Run {
         for (auto& f : frames_) f->always_exact[d->pair()] = 1;
   }
 
-  void addTransition(double t, const std::string& what) {
+  /// Names the stack change the next step's transition reports.
+  void noteStackEvent(const std::string& what) {
     pending_events_ += (pending_events_.empty() ? "" : "; ") + what;
-    (void)t;
   }
 
   void apply(const Action& a, double t);
@@ -160,9 +160,7 @@ control::PairKey Run::pairKey(const PairRef& p) const {
 
 double Run::pairDistance(const PairRef& p) const {
   const control::PairKey key = pairKey(p);
-  const auto& samples = buffers_[0]->samples();
   const proximity::ProximityData& fresh = *frames_[seq_ % frames_.size()];
-  (void)samples;
   if (p.body_b >= 0) return fresh.self_pairs[key].distance;
   for (int i = 0; i < fresh.obstacle_pair_count; ++i) {
     const auto& r = fresh.obstacle_pairs[static_cast<std::size_t>(i)];
@@ -194,11 +192,11 @@ bool Run::conditionHolds(const Condition& c, double t, std::size_t index) const 
 void Run::apply(const Action& a, double t) {
   auto& obstacles = *system_.setup.obstacles;
   switch (a.kind) {
-    case Action::Kind::Push: push(a.task, t); break;
+    case Action::Kind::Push: push(a.task); break;
     case Action::Kind::Remove:
       if (options_.no_avoidance && !controller_->find(a.name)) break;
       controller_->remove(a.name);
-      addTransition(t, "remove " + a.name);
+      noteStackEvent("remove " + a.name);
       break;
     case Action::Kind::Update:
     case Action::Kind::MoveTarget: {
@@ -207,12 +205,12 @@ void Run::apply(const Action& a, double t) {
       if (a.gain) task->setGain(*a.gain);
       if (a.target) applyTarget(*task, *a.target, build_);
       controller_->notifyUpdate();
-      addTransition(t, (a.kind == Action::Kind::Update ? "update " : "move target ") + a.name);
+      noteStackEvent((a.kind == Action::Kind::Update ? "update " : "move target ") + a.name);
       break;
     }
     case Action::Kind::SetLevel:
       controller_->setLevel(a.name, a.level);
-      addTransition(t, "reorder " + a.name);
+      noteStackEvent("reorder " + a.name);
       break;
     case Action::Kind::AddObstacle:
       obstacles.add(proximity::makeObstacle(a.obstacle, system_.model(), 0.1));
@@ -249,7 +247,7 @@ SimResult Run::run() {
   const double dt = settings_.dt;
   const int steps = static_cast<int>(std::llround(scenario_.duration / dt));
   for (const TaskSpec& spec : scenario_.tasks)
-    push(spec, 0.0);
+    push(spec);
   last_command_ = Eigen::VectorXd::Zero(m.nv);
   const int report_every = std::max(1, steps / 10);
   for (int k = 0; k < steps; ++k) {

@@ -151,10 +151,9 @@ class ControlAllocations : public ::testing::Test {
   bool ok_ = true;
 };
 
-// Known failure, kept visible as DISABLED: Eigen 3.4's SelfAdjointEigenSolver::compute builds a
-// Householder workspace on every call with eigenvectors (one allocation per level of >= 2 rows,
-// 5 per step here). Issue 6 stays open until the solver carries its own workspace.
-TEST_F(ControlAllocations, DISABLED_StepAllocatesNothing) {
+// Eigen 3.4's SelfAdjointEigenSolver::compute builds a Householder workspace on every call (it
+// gave 5 allocations per step here); the solver runs its two stages with a kept workspace.
+TEST_F(ControlAllocations, StepAllocatesNothing) {
   control::Controller c(*model_, settings(), kPairs);
   build(c);
   for (int k = 0; k < 30; ++k)
@@ -228,8 +227,8 @@ TEST_F(ControlAllocations, PushAndRemoveOfPrebuiltTasksAllocateNothing) {
   }
   for (int k = 0; k < 50; ++k)
     cycle(c);
-  // The cycles themselves still allocate (see DISABLED_StepAllocatesNothing); the edits do not.
   const std::size_t allocations = total.allocations();
+  EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(edits, 0u);
   EXPECT_TRUE(ok_);
   EXPECT_EQ(c.taskCount(), 8);

@@ -165,47 +165,32 @@ std::string writeFile(const std::string& dir, const std::string& name, const std
   return path;
 }
 
+/// `clearance sim` on the humanoid deployment with `args` must exit 2 with a message holding
+/// every one of `expected`.
+void expectRefused(const std::string& args, const std::vector<std::string>& expected,
+                   const std::string& config = deployment("humanoid")) {
+  const auto r =
+      testing::runCommand(testing::cliPath() + " sim --quiet --config " + config + " " + args, true);
+  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+  for (const std::string& e : expected)
+    EXPECT_NE(r.output.find(e), std::string::npos) << args << ": no '" << e << "' in\n" << r.output;
+}
+
 TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
   const std::string dir = testing::makeTempDir("sim-bad");
-  const std::string bad_type = writeFile(dir, "type.yaml",
-                                         "name: x\ntasks:\n  - {name: a, type: reachh, level: 0}\n");
-  auto r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
-                                   " --scenario " + bad_type, true);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("type.yaml:3"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("reachh"), std::string::npos) << r.output;
-
-  const std::string bad_role = writeFile(
-      dir, "role.yaml", "name: x\ntasks:\n  - {name: a, type: position, frame: tail, level: 0}\n");
-  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
-                              " --scenario " + bad_role, true);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("'tail'"), std::string::npos) << r.output;
-
-  const std::string bad_pair = writeFile(
-      dir, "pair.yaml",
-      "name: x\ntasks:\n  - {name: a, type: distance, pair: [head, head], level: 0}\n");
-  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
-                              " --scenario " + bad_pair, true);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("not checked"), std::string::npos) << r.output;
-
-  const std::string bad_field = writeFile(
-      dir, "field.yaml", "name: x\ntasks:\n  - {name: a, type: com, level: 0, gian: 2}\n");
-  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
-                              " --scenario " + bad_field, true);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("gian"), std::string::npos) << r.output;
-
-  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
-                              " --proximity-lag 3", true);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("staleness"), std::string::npos) << r.output;
-
-  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment("humanoid") +
-                              " --event grasp", true);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("NAME@T"), std::string::npos) << r.output;
+  const auto scenarioWith = [&](const std::string& name, const std::string& task) {
+    return "--scenario " + writeFile(dir, name, "name: x\ntasks:\n  - " + task + "\n");
+  };
+  expectRefused(scenarioWith("type.yaml", "{name: a, type: reachh, level: 0}"),
+                {"type.yaml:3", "reachh"});
+  expectRefused(scenarioWith("role.yaml", "{name: a, type: position, frame: tail, level: 0}"),
+                {"role.yaml:3", "'tail'"});
+  expectRefused(scenarioWith("pair.yaml", "{name: a, type: distance, pair: [head, head], level: 0}"),
+                {"pair.yaml:3", "not checked"});
+  expectRefused(scenarioWith("field.yaml", "{name: a, type: com, level: 0, gian: 2}"),
+                {"field.yaml:3", "gian"});
+  expectRefused("--proximity-lag 3", {"staleness"});
+  expectRefused("--event grasp", {"NAME@T"});
 
   // A misspelt section is refused, not ignored.
   std::ifstream in(deployment("humanoid"));
@@ -215,10 +200,7 @@ TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
   yaml.replace(yaml.find("\ncontrol:"), 9, "\ncontroler:");
   yaml.replace(yaml.find("../robots"), 9, testing::sourceDir() + "/config/robots");
   yaml.replace(yaml.find("../scenarios"), 12, testing::sourceDir() + "/config/scenarios");
-  const std::string misspelt = writeFile(dir, "deploy.yaml", yaml);
-  r = testing::runCommand(testing::cliPath() + " sim --quiet --config " + misspelt, true);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("controler"), std::string::npos) << r.output;
+  expectRefused("", {"controler"}, writeFile(dir, "deploy.yaml", yaml));
 }
 
 }  // namespace

@@ -75,8 +75,21 @@ class ProjectionSolver final : public StackSolver {
   Eigen::MatrixXd B_;   ///< max_rows x nv: f(Σ) Uᵀ A
   Eigen::MatrixXd C_;   ///< max_rows x nv: Uᵀ A
   Eigen::VectorXd residual_, y_;
+  /// The eigen-decomposition of an m x m Gram matrix, with every buffer it needs. Eigen's
+  /// SelfAdjointEigenSolver::compute allocates a Householder workspace on each call; this runs
+  /// its two stages (tridiagonalisation, implicit QL on the tridiagonal) with a kept workspace.
+  struct Eigensystem {
+    explicit Eigensystem(int m);
+    void compute(const Eigen::MatrixXd& gram) noexcept;
+    Eigen::Tridiagonalization<Eigen::MatrixXd> tridiagonal;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver;
+    Eigen::VectorXd diagonal, subdiagonal, workspace;
+    Eigen::MatrixXd Q;
+    Eigen::VectorXd values;   ///< ascending (σ²)
+    Eigen::MatrixXd vectors;  ///< columns, orthonormal
+  };
   std::vector<Eigen::MatrixXd> gram_;  ///< by size m: m x m
-  std::vector<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>> eigen_;  ///< by size m
+  std::vector<Eigensystem> eigen_;     ///< by size m
 };
 
 }  // namespace clearance::control

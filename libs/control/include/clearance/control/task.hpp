@@ -48,6 +48,9 @@ class Task {
   const Eigen::MatrixXd& jacobian() const { return jacobian_; }
   /// ė*, the task velocity this task asks for.
   const Eigen::VectorXd& reference() const { return reference_; }
+  /// True for tasks that keep q̇ continuous at their own row activations (the collision rows):
+  /// the controller gives them no eq. 7 term at stack changes.
+  virtual bool keepsOwnContinuity() const { return false; }
   /// The norm reported for the task (|e|, or what the task deems meaningful).
   virtual double errorNorm() const { return error_.norm(); }
 

@@ -148,6 +148,7 @@ class CollisionTask final : public Task {
   };
   CollisionTask(std::string name, int nv, int pair_capacity, Settings settings);
   const char* type() const override { return "collision"; }
+  bool keepsOwnContinuity() const override { return true; }
   void update(const TaskContext& context) noexcept override;
   double errorNorm() const override;
 
