@@ -5,12 +5,8 @@
 // not zero, that row asks exactly δ̇ = −(λ/2)(δ − α), which is also what the normalised row
 // (J = ∇δ, reference −(λ/2)(δ − α)) asks, so the task uses the normalised row: no damping is ever
 // needed and no permanent offset from α remains (a damped row would let lower tasks hold the pair
-// millimetres inside α). The normalised row has full strength from the first cycle, so its
-// activation is handled like a task push (eq. 7): at activation the row asks the task velocity the
-// pair already has (ė(τ) = ∇δ·q̇(τ⁻)), which leaves q̇ unchanged, and the difference to the
-// regulation reference shrinks linearly at the largest rate the acceleration bound q̈_max allows a
-// minimum-norm solution along ∇δ: a = q̈_max ‖∇δ‖₂² / ‖∇δ‖∞. The pair brakes as hard as the
-// robot may, instead of over 1/μ.
+// millimetres inside α). Its activation is made continuous by ConstraintRows (eq. 7 per row, with
+// a braking relaxation).
 #include <algorithm>
 #include <cmath>
 
@@ -19,61 +15,48 @@
 namespace clearance::control {
 namespace {
 
-/// A sample's gradient as a row, or nullptr when it cannot be used.
+/// The sample of a pair this cycle, or nullptr.
 const DistanceSample* findSample(const TaskContext& c, PairKey key) {
   for (int i = 0; i < c.sample_count; ++i)
     if (c.samples[i].pair == key) return &c.samples[i];
   return nullptr;
 }
 
-double relaxTowardZero(double value, double step) {
-  if (value > step) return value - step;
-  if (value < -step) return value + step;
-  return 0.0;
+double taskVelocity(const TaskContext& c, const Eigen::Ref<const Eigen::VectorXd>& j) {
+  return c.previous_command ? j.dot(*c.previous_command) : 0.0;
 }
-
-constexpr char kInactive = 0, kActive = 1, kHasRow = 2;
 
 }  // namespace
 
 CollisionTask::CollisionTask(std::string name, int nv, int pair_capacity, Settings settings)
     : Task(std::move(name), settings.form == Form::Scalar ? 1 : settings.rows, nv, settings.gain),
-      settings_(settings),
+      settings_(std::move(settings)),
       nv_(nv),
-      slots_(static_cast<std::size_t>(settings.form == Form::Scalar ? 0 : settings.rows)),
-      filter_(static_cast<std::size_t>(pair_capacity), 1),
-      active_(static_cast<std::size_t>(pair_capacity), kInactive) {
+      pairs_(settings_.form == Form::Scalar ? 0 : settings_.rows, pair_capacity),
+      scalar_(1, 1),
+      filter_(static_cast<std::size_t>(pair_capacity), 1) {
   candidates_.reserve(static_cast<std::size_t>(pair_capacity));
 }
 
-double CollisionTask::brakingRate(const Eigen::Ref<const Eigen::VectorXd>& g) const {
-  const double inf = g.cwiseAbs().maxCoeff();
-  if (!(inf > 0)) return 0.0;
-  // 0.9: leave a tenth of the acceleration budget to the other tasks' own changes.
-  return 0.9 * settings_.max_acceleration * g.squaredNorm() / inf;
-}
-
-double CollisionTask::errorNorm() const { return cost_; }
-
 void CollisionTask::update(const TaskContext& c) noexcept {
   const double half_gain = 0.5 * gain_;
-  const double hold = 0.5 * settings_.release;
-  // Activation with hysteresis: below α on, above α + release off.
+  // Activation with hysteresis: below α on; the row drives the pair toward α + release and lets
+  // it go once past α + release/2 (or when no longer exact), so a pair that lower tasks pull
+  // away leaves the task, and one they push in comes back at α, through the braking start.
+  const double hold = settings_.release;
   candidates_.clear();
   active_count_ = 0;
   cost_ = 0.0;
   for (int i = 0; i < c.sample_count; ++i) {
     const DistanceSample& s = c.samples[i];
-    if (s.pair >= active_.size() || !filter_[s.pair]) continue;
-    char& state = active_[s.pair];
+    if (s.pair >= filter_.size() || !filter_[s.pair]) continue;
     const bool usable = s.exact && s.gradient != nullptr;
-    if (state == kInactive && usable && s.distance < s.activation) state = kActive;
-    if (state != kInactive && (!usable || s.distance > s.activation + settings_.release))
-      state = kInactive;
-    if (state == kInactive) continue;
+    if (!pairs_.update(s.pair, usable && s.distance < s.activation,
+                       !usable || s.distance > s.activation + 0.5 * settings_.release, c.time))
+      continue;
     ++active_count_;
     if (s.distance < s.activation)
-      cost_ += (s.distance - s.activation) * (s.distance - s.activation);  // eq. 14
+      cost_ += weight(s.pair) * (s.distance - s.activation) * (s.distance - s.activation);  // eq. 14
     candidates_.push_back(i);
   }
   jacobian_.setZero();
@@ -81,77 +64,53 @@ void CollisionTask::update(const TaskContext& c) noexcept {
   error_.setZero();
 
   if (settings_.form == Form::Scalar) {
-    // e' = √V, J' = ∇V / (2√V) = Σ (δ_i − α_i') ∇δ_i / √V, reference −(λ/2)√V (eq. 14-16).
+    // e' = √V, J' = ∇V / (2√V) = Σ w_i (δ_i − α_i') ∇δ_i / √V, reference −(λ/2)√V (eq. 14-17).
     double V = 0.0;
     for (int i : candidates_) {
       const DistanceSample& s = c.samples[i];
       const double d = s.distance - (s.activation + hold);
-      V += d * d;
+      V += weight(s.pair) * d * d;
     }
-    if (candidates_.empty() || !(V > 0)) {
-      scalar_active_ = false;
-      return;
-    }
+    const bool on = !candidates_.empty() && V > 0;
+    if (!scalar_.update(0, on, !on, c.time)) return;
     const double root = std::sqrt(V);
     for (int i : candidates_) {
       const DistanceSample& s = c.samples[i];
-      jacobian_.row(0) += ((s.distance - (s.activation + hold)) / root) * s.gradientVector(nv_).transpose();
+      jacobian_.row(0) += (weight(s.pair) * (s.distance - (s.activation + hold)) / root) *
+                          s.gradientVector(nv_).transpose();
     }
-    const double regulation = -half_gain * root;
     const auto J = jacobian_.row(0).transpose();
-    if (!scalar_active_) {
-      scalar_active_ = true;
-      scalar_offset_ = (c.previous_command ? J.dot(*c.previous_command) : 0.0) - regulation;
-    } else {
-      scalar_offset_ = relaxTowardZero(scalar_offset_, brakingRate(J) * c.dt);
-    }
+    const double regulation = -half_gain * root;
+    scalar_.assign(0, taskVelocity(c, J), regulation);
     error_[0] = root;
-    reference_[0] = regulation + scalar_offset_;
+    reference_[0] = scalar_.reference(0, regulation,
+                                      ConstraintRows::brakingRate(J, settings_.max_acceleration), c.dt);
     return;
   }
 
   // Multi (eq. 18): a row keeps its pair while the pair is active; free rows take the closest
   // active pairs without one.
-  for (CollisionRow& row : slots_)
-    if (row.used && active_[row.pair] == kInactive) row.used = false;
   std::sort(candidates_.begin(), candidates_.end(), [&](int a, int b) {
     return c.samples[a].distance < c.samples[b].distance ||
            (c.samples[a].distance == c.samples[b].distance && c.samples[a].pair < c.samples[b].pair);
   });
-  overflow_ = 0;
+  pairs_.resetOverflow();
   for (int i : candidates_) {
     const DistanceSample& s = c.samples[i];
-    if (active_[s.pair] == kHasRow) continue;
-    CollisionRow* free_row = nullptr;
-    for (CollisionRow& row : slots_)
-      if (!row.used) {
-        free_row = &row;
-        break;
-      }
-    if (!free_row) {
-      ++overflow_;
-      continue;
-    }
-    free_row->used = true;
-    free_row->pair = s.pair;
-    active_[s.pair] = kHasRow;
-    const double regulation = -half_gain * (s.distance - (s.activation + hold));
-    free_row->offset =
-        (c.previous_command ? s.gradientVector(nv_).dot(*c.previous_command) : 0.0) - regulation;
+    if (pairs_.rowOf(s.pair) >= 0) continue;
+    pairs_.assign(s.pair, taskVelocity(c, s.gradientVector(nv_)),
+                  -half_gain * (s.distance - (s.activation + hold)));
   }
-  overflow_total_ += overflow_;
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    CollisionRow& row = slots_[k];
-    if (!row.used) continue;
-    const DistanceSample* s = findSample(c, row.pair);
+  for (int r = 0; r < pairs_.rows(); ++r) {
+    if (!pairs_.used(r)) continue;
+    const DistanceSample* s = findSample(c, pairs_.key(r));
     if (!s) continue;
     const auto g = s->gradientVector(nv_);
-    const auto r = static_cast<Eigen::Index>(k);
     const double e = s->distance - (s->activation + hold);
     error_[r] = e;
     jacobian_.row(r) = g.transpose();
-    reference_[r] = -half_gain * e + row.offset;
-    row.offset = relaxTowardZero(row.offset, brakingRate(g) * c.dt);
+    reference_[r] = pairs_.reference(r, -half_gain * e,
+                                     ConstraintRows::brakingRate(g, settings_.max_acceleration), c.dt);
   }
 }
 

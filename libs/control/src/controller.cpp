@@ -273,8 +273,22 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   context.dt = settings_.dt;
   context.time = time_;
   context.previous_command = &previous_;
-  for (Entry& e : entries_)
+  ConstraintRows::Changes rows;
+  for (Entry& e : entries_) {
     e.task->update(context);
+    const auto c = e.task->changedRows();
+    rows.assigned += c.assigned;
+    rows.released += c.released;
+  }
+  // A new row keeps q̇ by itself (it starts from its current task velocity) unless a joint-space
+  // blend is running, which the row cannot see: then the blend is re-based (eq. 7).
+  const Change row_change = rows.released > 0                  ? Change::Remove
+                            : rows.assigned > 0 && blending_ ? Change::Update
+                                                               : Change::None;
+  if (row_change != Change::None) {
+    if (pending_ == Change::None) report_.rows_changed = true;
+    markChange(row_change);
+  }
 
   const auto t0 = Clock::now();
   if (pending_ != Change::None) {

@@ -99,7 +99,7 @@ class ScenarioReader {
   TaskSpec task(const YAML::Node& node, const std::string& key) const {
     in_.onlyKeys(node, key,
                  {"name", "type", "level", "gain", "frame", "reference_frame", "offset", "axes",
-                  "target", "axis", "joints", "form", "rows", "pairs", "pair", "margin"});
+                  "target", "axis", "joints", "form", "rows", "pairs", "pair", "margin", "weights"});
     TaskSpec t;
     t.line = node.Mark().line + 1;
     t.name = in_.text(in_.require(node, "name", key + ".name", "a task name"), key + ".name");
@@ -173,6 +173,19 @@ class ScenarioReader {
     if (t.type == "distance")
       t.pair = pair(in_.require(node, "pair", key + ".pair", "[A, B]"), key + ".pair", true);
     if (node["margin"]) t.margin = in_.nonNegative(node["margin"], key + ".margin");
+    if (const auto w = node["weights"]) {
+      if (t.type != "collision") in_.fail(w, key + ".weights", "only collision tasks have weights");
+      if (!w.IsSequence()) in_.fail(w, key + ".weights", "expected a list of {pair: [A, B], weight: W}");
+      for (const auto& item : w) {
+        in_.onlyKeys(item, key + ".weights[]", {"pair", "weight"});
+        t.weights.emplace_back(
+            pair(in_.require(item, "pair", key + ".weights[].pair", "[A, B]"), key + ".weights[].pair", true),
+            in_.positive(in_.require(item, "weight", key + ".weights[].weight", "a weight"),
+                         key + ".weights[].weight", "weight"));
+        if (t.weights.back().first.body_b < 0)
+          in_.fail(item, key + ".weights[].pair", "weights apply to body pairs");
+      }
+    }
     return t;
   }
 

@@ -328,7 +328,8 @@ SimResult Run::run() {
     }
     result_.max_priority_violation = std::max(result_.max_priority_violation, rep.priority_violation);
     if (rep.stack_changed)
-      result_.transitions.push_back({t, pending_events_.empty() ? "resume" : pending_events_,
+      result_.transitions.push_back({t, !pending_events_.empty() ? pending_events_
+                                        : rep.rows_changed ? "constraint row" : "resume",
                                      rep.dq_jump, rep.plain_jump});
     pending_events_.clear();
     record(t, fresh);

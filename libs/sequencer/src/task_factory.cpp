@@ -107,6 +107,13 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
     settings.gain = s.gain.value_or(cc.collision_gain);
     settings.max_acceleration = cc.max_acceleration;
     const PairLayout& layout = c.system->layout;
+    if (!s.weights.empty()) {
+      settings.weights.assign(static_cast<std::size_t>(layout.capacity()), 1.0);
+      for (const auto& [pair, w] : s.weights) {
+        const int k = c.system->selfPair(pair.body_a, pair.body_b);
+        if (k >= 0) settings.weights[layout.selfKey(k)] = w;
+      }
+    }
     auto task = std::make_unique<control::CollisionTask>(s.name, m.nv, layout.capacity(), settings);
     std::vector<char> use(static_cast<std::size_t>(layout.capacity()), 0);
     for (int k = 0; k < layout.capacity(); ++k) {

@@ -704,7 +704,7 @@ CollisionRun collisionRun(bool with_collision) {
 
 TEST(ControllerDistances, CollisionTaskHoldsTheActivationDistance) {
   const control::CollisionTask::Settings cs;
-  const double activation = 0.05, hold = activation + 0.5 * cs.release;
+  const double activation = 0.05, hold = activation + cs.release;  // the row's target
   const CollisionRun free = collisionRun(false);
   const CollisionRun run = collisionRun(true);
   std::cout << "collision task: activated at step " << run.activated_at << ", min δ "
@@ -744,9 +744,9 @@ TEST(ControllerDistances, CollisionRowsOverflowWhenMorePairsAreActive) {
   EXPECT_EQ(collision->overflow(), 1);
   EXPECT_EQ(collision->overflowTotal(), 1);
   // The single row holds the closer pair.
-  ASSERT_EQ(collision->rowsState().size(), 1u);
-  EXPECT_TRUE(collision->rowsState()[0].used);
-  EXPECT_EQ(collision->rowsState()[0].pair, 1u);
+  ASSERT_EQ(collision->constraintRows().rows(), 1);
+  EXPECT_TRUE(collision->constraintRows().used(0));
+  EXPECT_EQ(collision->constraintRows().key(0), 1u);
 }
 
 }  // namespace

@@ -104,10 +104,19 @@ TEST(SimCli, DistanceHeadGripperOnTheHumanoidDecaysExponentiallyWithoutCollision
 TEST(SimCli, PlainTransitionJumpsWhereTheBlendDoesNot) {
   const Sim blended = runSim("--config " + deployment("humanoid"));
   const Sim plain = runSim("--config " + deployment("humanoid") + " --transition plain");
-  ASSERT_EQ(blended.summary["transitions"].size(), plain.summary["transitions"].size());
-  const auto& tb = blended.summary["transitions"];
-  const auto& tp = plain.summary["transitions"];
+  // The scenario's own stack changes (constraint rows come and go differently in the two runs).
+  const auto scenarioEvents = [](const json& transitions) {
+    json out = json::array();
+    for (const auto& t : transitions)
+      if (t["event"].get<std::string>().rfind("constraint row", 0) != 0) out.push_back(t);
+    return out;
+  };
+  const json tb = scenarioEvents(blended.summary["transitions"]);
+  const json tp = scenarioEvents(plain.summary["transitions"]);
+  ASSERT_EQ(tb.size(), tp.size());
+  ASSERT_GE(tb.size(), 2u);
   for (std::size_t i = 0; i < tb.size(); ++i) {
+    EXPECT_EQ(tb[i]["event"], tp[i]["event"]);
     EXPECT_LE(tb[i]["dq_jump"].get<double>(), kMaxAcceleration * kDt) << tb[i]["event"];
     if (tp[i]["t"].get<double>() > 0) {  // the push mid-motion (t = 0 starts from rest)
       EXPECT_GE(tp[i]["dq_jump"].get<double>(), 0.05) << tp[i]["event"];

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "clearance/control/constraint_rows.hpp"
 #include "clearance/control/proximity_input.hpp"
 #include "clearance/model/data.hpp"
 #include "clearance/model/model.hpp"
@@ -51,6 +52,12 @@ class Task {
   /// True for tasks that keep q̇ continuous at their own row activations (the collision rows):
   /// the controller gives them no eq. 7 term at stack changes.
   virtual bool keepsOwnContinuity() const { return false; }
+  /// Constraint rows this cycle's update() assigned and released. A release is blended like a
+  /// removal (joint space: the released row's share of q̇ has no task left to carry it); an
+  /// assignment like a push (eq. 7), so that a joint-space blend in progress is re-based into
+  /// task references and cannot push the new constraint's pair on (a joint-space blend there
+  /// overrode the braking row and let JVRC-1 collide).
+  virtual ConstraintRows::Changes changedRows() { return {}; }
   /// The norm reported for the task (|e|, or what the task deems meaningful).
   virtual double errorNorm() const { return error_.norm(); }
 

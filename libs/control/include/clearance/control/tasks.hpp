@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+#include "clearance/control/constraint_rows.hpp"
 #include "clearance/control/task.hpp"
 
 namespace clearance::control {
@@ -123,16 +124,8 @@ class JointLimitTask final : public Task {
   int active_ = 0;
 };
 
-/// One collision row's state: which pair it holds and how its reference leaves the task
-/// velocity the pair had when it activated (so that activation causes no jump in q̇).
-struct CollisionRow {
-  PairKey pair = 0;
-  bool used = false;
-  double offset = 0.0;  ///< ė(τ) − ė*(τ), relaxed toward 0 at the braking rate
-};
-
 /// Self-collision (and obstacle) avoidance, eq. 14-18, as one scalar row (eq. 14-16) or N_c rows
-/// (eq. 18). See the .cpp for the regularisation at activation.
+/// (eq. 18). See the .cpp for the regularisation.
 class CollisionTask final : public Task {
  public:
   enum class Form { Scalar, Multi };
@@ -140,37 +133,44 @@ class CollisionTask final : public Task {
     Form form = Form::Multi;
     int rows = 5;  ///< N_c (Multi)
     double gain = 10.0;
-    /// A pair activates below α and releases above α + release (m): the equality task holds it
-    /// at α + release/2, so that lower tasks pulling away can free it (METHOD.md §5 names the
-    /// equality task's sticking; inequalities are a later solver's job).
+    /// A pair activates below α; its row drives it toward α + release (m) and lets it go past
+    /// α + release/2, so that lower tasks pulling away free it (METHOD.md §5 names the equality
+    /// task's sticking; inequalities are a later solver's job).
     double release = 0.5e-3;
     double max_acceleration = 20.0;  ///< q̈_max: the braking rate of a row is derived from it
+    /// Eq. 17's weights by pair key (empty: all 1): the scalar task sums w_i(δ_i − α_i)².
+    std::vector<double> weights;
   };
   CollisionTask(std::string name, int nv, int pair_capacity, Settings settings);
   const char* type() const override { return "collision"; }
   bool keepsOwnContinuity() const override { return true; }
+  ConstraintRows::Changes changedRows() override {
+    const auto a = pairs_.takeChanges(), b = scalar_.takeChanges();
+    return {a.assigned + b.assigned, a.released + b.released};
+  }
   void update(const TaskContext& context) noexcept override;
-  double errorNorm() const override;
+  /// V of eq. 14 over the pairs below their activation distance.
+  double errorNorm() const override { return cost_; }
 
   /// Pairs that were active but got no row this cycle (Multi).
-  int overflow() const { return overflow_; }
-  long long overflowTotal() const { return overflow_total_; }
+  int overflow() const { return pairs_.overflow(); }
+  long long overflowTotal() const { return pairs_.overflowTotal(); }
   int activePairs() const { return active_count_; }
-  const std::vector<CollisionRow>& rowsState() const { return slots_; }
+  const ConstraintRows& constraintRows() const { return pairs_; }
   /// Restricts the task to pairs for which `use[key]` is true (default: every pair).
   void setPairFilter(std::vector<char> use) { filter_ = std::move(use); }
 
  private:
-  double brakingRate(const Eigen::Ref<const Eigen::VectorXd>& g) const;
+  double weight(PairKey key) const {
+    return settings_.weights.empty() ? 1.0 : settings_.weights[key];
+  }
   Settings settings_;
   int nv_;
-  std::vector<CollisionRow> slots_;
-  std::vector<char> filter_, active_;  ///< by pair key
-  std::vector<int> candidates_;        ///< scratch: sample indices
-  double scalar_offset_ = 0.0;
-  bool scalar_active_ = false;
-  int overflow_ = 0, active_count_ = 0;
-  long long overflow_total_ = 0;
+  ConstraintRows pairs_;   ///< Multi: N_c rows keyed by pair; Scalar: activity per pair
+  ConstraintRows scalar_;  ///< Scalar: the one row, keyed 0
+  std::vector<char> filter_;
+  std::vector<int> candidates_;  ///< scratch: sample indices
+  int active_count_ = 0;
   double cost_ = 0.0;
 };
 

@@ -61,6 +61,7 @@ struct TaskSpec {
   control::CollisionTask::Form form = control::CollisionTask::Form::Multi;
   std::optional<int> rows;                 ///< collision N_c (default control.collision_rows)
   std::string pairs = "all";               ///< collision: self | obstacles | all
+  std::vector<std::pair<PairRef, double>> weights;  ///< collision, eq. 17 (scalar form)
   std::optional<PairRef> pair;             ///< distance
   double distance_target = 0.01;           ///< distance: α0
   std::optional<double> margin;            ///< joint_limits

@@ -1,0 +1,81 @@
+#pragma once
+// The rows of an equality task over keyed constraints that switch on and off at run time: pairs
+// below their activation distance (eq. 18) and joints past their thresholds (eq. 12-13). The task
+// has a fixed number of rows (so no level changes size); a row keeps its key until that key is
+// released; keys that are active but get no row are counted.
+//
+// Continuity at activation. A row's normalised form (a unit-scale Jacobian j, reference
+// −k·e) has full strength from its first cycle, so it is pushed like a task under eq. 7: at
+// activation the row asks the task velocity the constraint already has, j·q̇(τ⁻), which leaves
+// q̇ unchanged, and the difference to the regulation reference shrinks linearly at the largest
+// rate q̈_max allows a minimum-norm solution along j: a = 0.9 q̈_max ‖j‖₂² / ‖j‖∞ (a tenth of the
+// budget left to the other tasks). The constraint brakes as hard as the robot may, not over 1/μ.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace clearance::control {
+
+class ConstraintRows {
+ public:
+  ConstraintRows(int rows, int keys);
+
+  /// Hysteresis per key: an inactive key activates when `enter`, an active one releases when
+  /// `leave` and it has been held for its dwell time. Returns whether the key is active now.
+  /// Releasing frees the key's row. `time` is the controller clock (s).
+  ///
+  /// The dwell is the equality task's way out (METHOD.md §5: it holds a constraint at its
+  /// threshold and can block lower tasks): a released key that lower tasks push straight back
+  /// would chatter, so each re-activation within kChatterWindow of a release doubles the key's
+  /// dwell (from kMinDwell up to kMaxDwell); a key left alone for longer starts again at kMinDwell.
+  bool update(std::uint32_t key, bool enter, bool leave, double time) noexcept;
+  static constexpr double kMinDwell = 0.2, kMaxDwell = 5.0, kChatterWindow = 1.0;
+  bool active(std::uint32_t key) const { return state_[key] != kInactive; }
+  /// The key's row, or -1.
+  int rowOf(std::uint32_t key) const { return row_of_[key]; }
+  /// Gives the key a free row, starting its reference from the task velocity `velocity` the
+  /// constraint has now (j·q̇(τ⁻)) instead of `regulation`. Returns the row, or -1 when all rows
+  /// are taken (counted as overflow).
+  int assign(std::uint32_t key, double velocity, double regulation) noexcept;
+  /// This cycle's reference of a row: regulation + the activation offset, which then relaxes
+  /// toward zero by `braking_rate · dt`.
+  double reference(int row, double regulation, double braking_rate, double dt) noexcept;
+  /// Rows used, and the key each holds (meaningful when used).
+  bool used(int row) const { return key_of_[static_cast<std::size_t>(row)] != kNone; }
+  std::uint32_t key(int row) const { return key_of_[static_cast<std::size_t>(row)]; }
+  int rows() const { return static_cast<int>(key_of_.size()); }
+
+  /// Rows assigned and freed since the last call: each changes the stack's structure.
+  struct Changes {
+    int assigned = 0, released = 0;
+  };
+  Changes takeChanges() {
+    const Changes c = changes_;
+    changes_ = Changes{};
+    return c;
+  }
+
+  /// Active keys without a row since the last resetOverflow().
+  void resetOverflow() { overflow_ = 0; }
+  void countOverflow() { ++overflow_, ++overflow_total_; }
+  int overflow() const { return overflow_; }
+  long long overflowTotal() const { return overflow_total_; }
+
+  /// The braking rate of a row with Jacobian j (see above); 0 for a zero row.
+  static double brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j, double max_acceleration);
+
+ private:
+  static constexpr char kInactive = 0, kActive = 1;
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<char> state_;           ///< by key
+  std::vector<double> since_, released_at_, dwell_;  ///< by key (s)
+  std::vector<int> row_of_;           ///< by key
+  std::vector<std::uint32_t> key_of_; ///< by row
+  std::vector<double> offset_;        ///< by row
+  int overflow_ = 0;
+  long long overflow_total_ = 0;
+  Changes changes_;
+};
+
+}  // namespace clearance::control

@@ -1,0 +1,65 @@
+#include "clearance/control/constraint_rows.hpp"
+
+#include <algorithm>
+
+namespace clearance::control {
+
+ConstraintRows::ConstraintRows(int rows, int keys)
+    : state_(static_cast<std::size_t>(keys), kInactive),
+      since_(static_cast<std::size_t>(keys), 0.0),
+      released_at_(static_cast<std::size_t>(keys), -1e9),
+      dwell_(static_cast<std::size_t>(keys), kMinDwell),
+      row_of_(static_cast<std::size_t>(keys), -1),
+      key_of_(static_cast<std::size_t>(rows), kNone),
+      offset_(static_cast<std::size_t>(rows), 0.0) {}
+
+bool ConstraintRows::update(std::uint32_t key, bool enter, bool leave, double time) noexcept {
+  char& s = state_[key];
+  if (s == kInactive && enter && !leave) {
+    s = kActive;
+    since_[key] = time;
+    dwell_[key] = time - released_at_[key] < kChatterWindow ? std::min(2 * dwell_[key], kMaxDwell)
+                                                            : kMinDwell;
+  }
+  if (s == kActive && leave && time - since_[key] >= dwell_[key]) {
+    released_at_[key] = time;
+    s = kInactive;
+    if (row_of_[key] >= 0) {
+      key_of_[static_cast<std::size_t>(row_of_[key])] = kNone;
+      ++changes_.released;
+    }
+    row_of_[key] = -1;
+  }
+  return s == kActive;
+}
+
+int ConstraintRows::assign(std::uint32_t key, double velocity, double regulation) noexcept {
+  if (row_of_[key] >= 0) return row_of_[key];
+  for (std::size_t r = 0; r < key_of_.size(); ++r) {
+    if (key_of_[r] != kNone) continue;
+    key_of_[r] = key;
+    row_of_[key] = static_cast<int>(r);
+    offset_[r] = velocity - regulation;
+    ++changes_.assigned;
+    return static_cast<int>(r);
+  }
+  countOverflow();
+  return -1;
+}
+
+double ConstraintRows::reference(int row, double regulation, double braking_rate,
+                                 double dt) noexcept {
+  double& offset = offset_[static_cast<std::size_t>(row)];
+  const double out = regulation + offset;
+  const double step = braking_rate * dt;
+  offset = offset > step ? offset - step : (offset < -step ? offset + step : 0.0);
+  return out;
+}
+
+double ConstraintRows::brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j,
+                                   double max_acceleration) {
+  const double inf = j.cwiseAbs().maxCoeff();
+  return inf > 0 ? 0.9 * max_acceleration * j.squaredNorm() / inf : 0.0;
+}
+
+}  // namespace clearance::control
