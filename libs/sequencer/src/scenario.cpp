@@ -72,6 +72,12 @@ class ScenarioReader {
     if (node["offset"]) {
       t.kind = TargetSpec::Kind::Offset;
       t.position = in_.vector3(node["offset"], key + ".offset");
+    }
+    if (node["frame"]) {
+      // A frame's position, plus `offset` (world axes) when given.
+      t.kind = TargetSpec::Kind::Frame;
+      t.link = frame(node["frame"], key + ".frame");
+    } else if (node["offset"]) {
     } else if (node["position"]) {
       t.kind = TargetSpec::Kind::Absolute;
       t.position = in_.vector3(node["position"], key + ".position");
@@ -82,9 +88,6 @@ class ScenarioReader {
       for (const auto& o : sys_.deployment().proximity.obstacles)
         known = known || o.name == t.name;
       if (!known) in_.fail(node["obstacle"], key + ".obstacle", "no obstacle '" + t.name + "'");
-    } else if (node["frame"]) {
-      t.kind = TargetSpec::Kind::Frame;
-      t.link = frame(node["frame"], key + ".frame");
     }
     if (node["rpy"]) {
       const Eigen::Vector3d rpy = in_.vector3(node["rpy"], key + ".rpy");
@@ -273,10 +276,19 @@ class ScenarioReader {
             in_.nonNegative(v["activation_distance"], k + ".activation_distance");
     } else if (verb == "move_obstacle") {
       a.kind = Action::Kind::MoveObstacle;
-      in_.onlyKeys(v, k, {"name", "position"});
+      in_.onlyKeys(v, k, {"name", "position", "frame", "offset"});
       a.name = in_.text(in_.require(v, "name", k + ".name", "a name"), k + ".name");
-      a.position = in_.vector3(in_.require(v, "position", k + ".position", "[x, y, z]"),
-                               k + ".position");
+      a.target = TargetSpec{};
+      if (v["frame"]) {
+        // At a frame's position when the step fires, plus `offset` (world axes).
+        a.target->kind = TargetSpec::Kind::Frame;
+        a.target->link = frame(v["frame"], k + ".frame");
+        if (v["offset"]) a.target->position = in_.vector3(v["offset"], k + ".offset");
+      } else {
+        a.target->kind = TargetSpec::Kind::Absolute;
+        a.target->position = in_.vector3(
+            in_.require(v, "position", k + ".position", "[x, y, z] or frame + offset"), k + ".position");
+      }
     } else if (verb == "remove_obstacle") {
       a.kind = Action::Kind::RemoveObstacle;
       a.name = in_.text(v, k);

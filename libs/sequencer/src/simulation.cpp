@@ -217,7 +217,7 @@ void Run::apply(const Action& a, double t) {
       break;
     case Action::Kind::MoveObstacle: {
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      pose.translation() = a.position;
+      pose.translation() = targetPoint(*a.target, Eigen::Vector3d::Zero(), build_);
       obstacles.move(a.name, pose);
       break;
     }

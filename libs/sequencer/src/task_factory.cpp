@@ -21,7 +21,7 @@ Eigen::Vector3d targetPoint(const TargetSpec& t, const Eigen::Vector3d& current,
     case TargetSpec::Kind::Offset: return current + t.position;
     case TargetSpec::Kind::Absolute: return t.position;
     case TargetSpec::Kind::Frame:
-      return c.kinematics->link_position[static_cast<std::size_t>(t.link)];
+      return c.kinematics->link_position[static_cast<std::size_t>(t.link)] + t.position;
     case TargetSpec::Kind::Obstacle: {
       const auto& set = *c.system->setup.obstacles;
       const int slot = set.find(t.name);

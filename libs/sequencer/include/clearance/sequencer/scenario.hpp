@@ -33,7 +33,7 @@ namespace clearance::sequencer {
 struct TargetSpec {
   enum class Kind { Current, Absolute, Offset, Obstacle, Frame, Reference };
   Kind kind = Kind::Current;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< absolute point, or offset
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< absolute point, or offset (Frame too)
   std::optional<Eigen::Matrix3d> rotation;             ///< absolute rotation (rpy in the file)
   std::string name;   ///< obstacle name (Obstacle) or frame link (Frame, resolved)
   int link = -1;      ///< Frame
@@ -89,10 +89,9 @@ struct Action {
   TaskSpec task;             ///< Push
   std::string name;          ///< Remove, Update, MoveTarget, SetLevel, obstacles
   std::optional<double> gain;
-  std::optional<TargetSpec> target;  ///< Update, MoveTarget
+  std::optional<TargetSpec> target;  ///< Update, MoveTarget; MoveObstacle's position
   int level = 0;                     ///< SetLevel
   config::ObstacleConfig obstacle;   ///< AddObstacle
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< MoveObstacle
   FaultSpec fault;
   WalkSpec walk;
   int line = 0;
