@@ -28,3 +28,10 @@ clearance_system_includes(clearance_proximity_bench fcl)
 add_executable(clearance_figures figure_continuity.cpp)
 target_link_libraries(clearance_figures PRIVATE clearance_geometry clearance_warnings)
 # --- end clearance_figures
+
+# --- clearance_control_bench: solver time per cycle on JVRC-1 (6 levels) against a naive
+# JacobiSVD reference in the same run. Not a ctest test.
+add_executable(clearance_control_bench control_bench.cpp)
+target_link_libraries(clearance_control_bench PRIVATE clearance_sequencer clearance_test_support
+  clearance_warnings)
+# --- end clearance_control_bench

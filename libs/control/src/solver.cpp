@@ -61,6 +61,7 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
                              SolveReport& report) noexcept {
   qdot.setZero();
   P_.setIdentity();
+  pending_rows_ = 0;
   const double t = damping_.threshold;
   for (int i = 0; i < stack.count; ++i) {
     const LevelStack::Level& level = stack.levels[static_cast<std::size_t>(i)];
@@ -112,10 +113,19 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     }
     report.min_singular[static_cast<std::size_t>(i)] = min_sigma;
     report.rank[static_cast<std::size_t>(i)] = rank;
-    // q̇ += Aᵀ U f Uᵀ res (eq. 4);  P −= Aᵀ U f Uᵀ A (eq. 5).
+    // q̇ += Aᵀ U f Uᵀ res (eq. 4);  P −= Aᵀ U f Uᵀ A (eq. 5), the last level's on request.
     qdot.noalias() += C.transpose() * y;
-    P_.noalias() -= C.transpose() * B;
+    if (i + 1 < stack.count) P_.noalias() -= C.transpose() * B;
+    else pending_rows_ = m;
   }
+}
+
+const Eigen::MatrixXd& ProjectionSolver::nullSpaceProjector() const {
+  if (pending_rows_ > 0) {
+    P_.noalias() -= C_.topRows(pending_rows_).transpose() * B_.topRows(pending_rows_);
+    pending_rows_ = 0;
+  }
+  return P_;
 }
 
 }  // namespace clearance::control

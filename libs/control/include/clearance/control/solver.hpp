@@ -65,12 +65,14 @@ class ProjectionSolver final : public StackSolver {
 
   void solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
              SolveReport& report) noexcept override;
-  const Eigen::MatrixXd& nullSpaceProjector() const override { return P_; }
+  /// Finishes P_n on first request: the cycle itself never needs the last level's update.
+  const Eigen::MatrixXd& nullSpaceProjector() const override;
   const DampingSettings& damping() const { return damping_; }
 
  private:
   DampingSettings damping_;
-  Eigen::MatrixXd P_;   ///< nv x nv
+  mutable Eigen::MatrixXd P_;  ///< nv x nv: P_{n-1} after solve(), P_n once requested
+  mutable int pending_rows_ = 0;  ///< rows of the last level whose update P_ still lacks
   Eigen::MatrixXd A_;   ///< max_rows x nv: J_i P_{i-1}
   Eigen::MatrixXd B_;   ///< max_rows x nv: f(Σ) Uᵀ A
   Eigen::MatrixXd C_;   ///< max_rows x nv: Uᵀ A
