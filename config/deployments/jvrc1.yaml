@@ -7,6 +7,15 @@ robot:
   package_paths:
     jvrc_description: ${CLEARANCE_SHARED}/models/jvrc1
   floating_base: true
+  reference_posture:    # HRP's half-sitting, shallower: knees and elbows off their limits (at 0
+    R_HIP_P: -0.2       # they sit exactly on them, where the simulated robot clamps every
+    R_KNEE: 0.4         # command that would straighten them further)
+    R_ANKLE_P: -0.2
+    L_HIP_P: -0.2
+    L_KNEE: 0.4
+    L_ANKLE_P: -0.2
+    R_ELBOW_P: -0.3
+    L_ELBOW_P: -0.3
   frames:               # roles -> links: scenarios name roles, so they run on every robot
     head: NECK_P_S
     right_gripper: R_WRIST_Y_S

@@ -2,7 +2,7 @@
 # each time the command ramps to zero within the stop ramp, holds, and resumes from rest through
 # the transition law when the inputs are good again.
 name: fault_resume
-duration: 4.0
+duration: 5.0
 tasks:
   - {name: left_foot, type: frame, frame: left_foot, level: 0}
   - {name: right_foot, type: frame, frame: right_foot, level: 0}

@@ -174,6 +174,77 @@ std::string writeFile(const std::string& dir, const std::string& name, const std
   return path;
 }
 
+/// The scenarios that succeed on both robots, each with the task it is about (its error must
+/// fall by >= 90 %) and whether `--no-avoidance` must collide.
+struct ScenarioCase {
+  const char* scenario;
+  const char* goal_task;
+  bool collides_without_avoidance;
+};
+
+class ScenarioOnRobot : public ::testing::TestWithParam<std::tuple<std::string, ScenarioCase>> {};
+
+TEST_P(ScenarioOnRobot, SucceedsWithoutCollisionAndTheAvoidanceIsWhatPreventsOne) {
+  const auto& [robot, c] = GetParam();
+  if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1"))
+    GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED to the shared/ folder";
+  const std::string args = "--config " + deployment(robot) + " --scenario " + scenario(c.scenario);
+  const Sim s = runSim(args);
+  ASSERT_EQ(s.exit_code, 0) << args << "\n" << s.output;
+  const json& j = s.summary;
+  EXPECT_EQ(j["collisions"].get<int>(), 0);
+  EXPECT_EQ(j["limited_steps"].get<int>(), 0);
+  bool found = false;
+  for (const auto& t : j["tasks"])
+    if (t["name"] == c.goal_task) {
+      found = true;
+      EXPECT_LE(t["final_error"].get<double>(), 0.1 * t["initial_error"].get<double>()) << t;
+    }
+  EXPECT_TRUE(found) << c.goal_task;
+  // Every stack change of the scenario starts exactly where the command was.
+  for (const auto& t : j["transitions"])
+    EXPECT_LE(t["dq_jump"].get<double>(), kMaxAcceleration * kDt) << t["event"];
+  if (c.collides_without_avoidance) {
+    const Sim control = runSim(args + " --no-avoidance");
+    EXPECT_GT(control.summary["collisions"].get<int>(), 0) << "without avoidance nothing collides";
+  }
+  std::cout << "[ " << c.scenario << " / " << robot << " ] max_dq_step " << j["max_dq_step"]
+            << ", saturations " << j["saturations"] << ", min distance " << j["min_distance"]["value"]
+            << ", solver median " << j["solver_time_us"]["median"] << " us\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, ScenarioOnRobot,
+    ::testing::Combine(::testing::Values("humanoid", "jvrc1"),
+                       ::testing::Values(ScenarioCase{"distance_head_gripper", "head_gripper", false},
+                                         ScenarioCase{"ball_obstacle", "reach", true},
+                                         ScenarioCase{"fault_resume", "reach", false},
+                                         ScenarioCase{"walk", "com", false})),
+    [](const auto& param_info) {
+      return std::get<0>(param_info.param) + "_" + std::string(std::get<1>(param_info.param).scenario);
+    });
+
+TEST(SimCli, BallObstacleEngagesTheBall) {
+  const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + scenario("ball_obstacle"));
+  bool engaged = false;
+  for (const auto& p : s.summary["pairs"])
+    engaged = engaged || (p["b"] == "ball" && p["engaged"].get<bool>());
+  EXPECT_TRUE(engaged);
+}
+
+TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
+  for (const std::string robot : {"humanoid", "jvrc1"}) {
+    if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;
+    const Sim s = runSim("--config " + deployment(robot) + " --scenario " + scenario("walk"));
+    ASSERT_EQ(s.exit_code, 0) << s.output;
+    EXPECT_LE(s.summary["support_foot_error"].get<double>(), 1e-3) << robot;
+    EXPECT_GE(s.summary["base_advance"].get<double>(), 0.5) << robot;
+    std::cout << "[ walk / " << robot << " ] support foot " << s.summary["support_foot_error"]
+              << " m, swing foot " << s.summary["swing_foot_error"] << " m, base advance "
+              << s.summary["base_advance"] << " m\n";
+  }
+}
+
 /// `clearance sim` on the humanoid deployment with `args` must exit 2 with a message holding
 /// every one of `expected`.
 void expectRefused(const std::string& args, const std::vector<std::string>& expected,
