@@ -17,6 +17,9 @@ robot:
     chest: chest_link
     pelvis: base_link
     left_knee: l_knee_link
+    right_elbow: r_elbow_link
+    right_elbow_neighbour: chest_link   # two_contacts: the bodies next to the right elbow and wrist
+    right_wrist_neighbour: r_hip_p_link
 proximity:
   radii: {r: 0.005, R: 1.0}
   activation_distance: 0.01

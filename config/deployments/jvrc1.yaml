@@ -27,6 +27,9 @@ robot:
     chest: WAIST_R_S
     pelvis: PELVIS_S
     left_knee: L_KNEE_S
+    right_elbow: R_ELBOW_P_S
+    right_elbow_neighbour: PELVIS_S     # two_contacts: the bodies next to the right elbow and wrist
+    right_wrist_neighbour: R_HIP_Y_S
 proximity:
   radii: {r: 0.005, R: 1.0}      # STP-BV small and big radii (m), as the reference files
   activation_distance: 0.01       # alpha of eq. 14 (m), the paper's value

@@ -142,7 +142,7 @@ class ScenarioReader {
     if (t.type == "posture") t.target.kind = TargetSpec::Kind::Reference;
     if (node["target"]) {
       if (t.type == "distance") {
-        t.distance_target = in_.nonNegative(node["target"], key + ".target");
+        t.distance_target = in_.number(node["target"], key + ".target");  // signed: < 0 presses in
       } else {
         t.target = target(node["target"], key + ".target");
       }

@@ -224,6 +224,63 @@ INSTANTIATE_TEST_SUITE_P(
       return std::get<0>(param_info.param) + "_" + std::string(std::get<1>(param_info.param).scenario);
     });
 
+/// Distances of the two watched pairs of two_contacts: at the push of the collision task
+/// (t = 3 s), their smallest after it, and at the end.
+struct Contacts {
+  double start[2], lowest[2], final[2];
+};
+
+Contacts twoContacts(const std::string& robot, const std::string& name, bool* collided) {
+  const std::string out = testing::makeTempDir("sim-" + name + "-" + robot);
+  const Sim s = runSim("--config " + deployment(robot) + " --scenario " + scenario(name) + " --out " + out);
+  EXPECT_EQ(s.exit_code, 0) << s.output;
+  *collided = s.summary["collisions"].get<int>() > 0;
+  const auto rows = readCsv(out + "/timeseries.csv");
+  const char* columns[2] = {"distance:right_elbow / right_elbow_neighbour",
+                            "distance:right_wrist / right_wrist_neighbour"};
+  Contacts c{};
+  for (int k = 0; k < 2; ++k) {
+    c.lowest[k] = 1e9;
+    for (const auto& row : rows) {
+      const double t = std::stod(row.at("time")), d = std::stod(row.at(columns[k]));
+      if (t < 3.0) continue;
+      if (c.lowest[k] == 1e9) c.start[k] = d;
+      c.lowest[k] = std::min(c.lowest[k], d);
+      c.final[k] = d;
+    }
+  }
+  return c;
+}
+
+// The constructed case of Fig. 2 on JVRC-1: both pairs start inside α = 1 cm; a lower task pulls
+// the elbow in along a direction the scalar task leaves free. (On the default humanoid the first
+// phase leaves the wrist pair 1 mm outside α, so only one contact forms: not asserted there.)
+TEST(SimCli, TwoContactsHoldWithOneRowPerPairAndNotWithTheScalarTask) {
+  if (!testing::sharedFile("models/jvrc1")) GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED";
+  const double alpha = 0.01;
+  bool collided = false;
+  const Contacts multi = twoContacts("jvrc1", "two_contacts", &collided);
+  EXPECT_FALSE(collided);
+  const Contacts scalar = twoContacts("jvrc1", "two_contacts_scalar", &collided);
+  EXPECT_FALSE(collided);
+  double scalar_fall = 0;
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_LT(multi.start[k], alpha) << "pair " << k << " must start inside α";
+    EXPECT_GE(multi.lowest[k], multi.start[k] - 1e-4) << "pair " << k;
+    EXPECT_NEAR(multi.final[k], alpha, 1e-3) << "pair " << k;
+    scalar_fall = std::max(scalar_fall, scalar.start[k] - scalar.lowest[k]);
+  }
+  std::cout << "[ two_contacts ] start " << multi.start[0] << ", " << multi.start[1]
+            << "; multi falls " << multi.start[0] - multi.lowest[0] << ", "
+            << multi.start[1] - multi.lowest[1] << " and ends at " << multi.final[0] << ", "
+            << multi.final[1] << "; scalar falls up to " << scalar_fall << " m\n";
+  EXPECT_GE(scalar_fall, 2e-3);
+  // Without avoidance, the pull drives the elbow into its neighbour.
+  const Sim control = runSim("--config " + deployment("jvrc1") + " --scenario " +
+                             scenario("two_contacts") + " --no-avoidance");
+  EXPECT_GT(control.summary["collisions"].get<int>(), 0);
+}
+
 TEST(SimCli, BallObstacleEngagesTheBall) {
   const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + scenario("ball_obstacle"));
   bool engaged = false;
