@@ -64,7 +64,9 @@ std::string svgPlot(const std::string& title, const std::string& x_label,
     const char* color = kColors[c % 10];
     s << "<path fill='none' stroke='" << color << "' stroke-width='1.5' d='";
     bool pen = false;
-    for (std::size_t i = 0; i < curves[c].x.size(); ++i) {
+    // At most ~800 points per curve: enough for a 480-pixel-wide plot, and files stay small.
+    const std::size_t stride = std::max<std::size_t>(1, curves[c].x.size() / 800);
+    for (std::size_t i = 0; i < curves[c].x.size(); i += stride) {
       if (!std::isfinite(curves[c].y[i])) {
         pen = false;
         continue;
