@@ -18,6 +18,7 @@ robot:
     pelvis: base_link
     left_knee: l_knee_link
     right_elbow: r_elbow_link
+    left_thigh: l_hip_p_link
     right_elbow_neighbour: chest_link   # two_contacts: the bodies next to the right elbow and wrist
     right_wrist_neighbour: r_hip_p_link
 proximity:

@@ -28,6 +28,7 @@ robot:
     pelvis: PELVIS_S
     left_knee: L_KNEE_S
     right_elbow: R_ELBOW_P_S
+    left_thigh: L_HIP_Y_S
     right_elbow_neighbour: PELVIS_S     # two_contacts: the bodies next to the right elbow and wrist
     right_wrist_neighbour: R_HIP_Y_S
 proximity:

@@ -219,6 +219,7 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(ScenarioCase{"distance_head_gripper", "head_gripper", false},
                                          ScenarioCase{"ball_obstacle", "reach", true},
                                          ScenarioCase{"fault_resume", "reach", false},
+                                         ScenarioCase{"arm_leg", "hand_to_leg", true},
                                          ScenarioCase{"walk", "com", false})),
     [](const auto& param_info) {
       return std::get<0>(param_info.param) + "_" + std::string(std::get<1>(param_info.param).scenario);
