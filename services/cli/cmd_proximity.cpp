@@ -28,8 +28,8 @@ struct Cycle {
 };
 
 Cycle runCycle(const std::string& config_path, const std::optional<std::string>& q_text) {
-  Cycle c{proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(config_path)), nullptr,
-          nullptr};
+  Cycle c{proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(config_path)),
+          nullptr, nullptr};
   const model::Model& m = c.setup.robot.model;
   Eigen::VectorXd q = c.setup.referenceConfiguration();
   if (q_text) {

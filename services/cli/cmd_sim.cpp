@@ -6,8 +6,8 @@
 
 #include <iostream>
 
-#include "cli.hpp"
 #include "clearance/sequencer/simulation.hpp"
+#include "cli.hpp"
 
 namespace clearance::cli {
 namespace {
@@ -23,7 +23,8 @@ int runSim(const std::vector<std::string>& argv) {
   if (const auto lag = args.get("proximity-lag")) {
     const double n = args.number("proximity-lag");
     if (n != static_cast<int>(n) || n < 0)
-      throw UsageError("--proximity-lag: expected a whole number of steps >= 0, got '" + *lag + "'");
+      throw UsageError("--proximity-lag: expected a whole number of steps >= 0, got '" + *lag +
+                       "'");
     options.proximity_lag = static_cast<int>(n);
   }
   options.transition = args.get("transition").value_or("");
@@ -43,7 +44,8 @@ int runSim(const std::vector<std::string>& argv) {
   if (!args.flag("quiet")) options.progress = &std::cerr;
   const sequencer::SimResult result = sequencer::runSimulation(options);
   if (!args.flag("quiet"))
-    for (const auto& line : result.success_report) std::cerr << "sim: " << line << "\n";
+    for (const auto& line : result.success_report)
+      std::cerr << "sim: " << line << "\n";
   std::cout << sequencer::summaryJson(result) << "\n";
   return result.success ? 0 : 1;
 }

@@ -34,8 +34,8 @@ double percentile(std::vector<double> v, double p) {
 }
 
 /// Eq. 4-5 as written, with a fresh JacobiSVD pseudo-inverse per level.
-Eigen::VectorXd naiveSolve(const std::vector<Eigen::MatrixXd>& J, const std::vector<Eigen::VectorXd>& r,
-                           int nv) {
+Eigen::VectorXd naiveSolve(const std::vector<Eigen::MatrixXd>& J,
+                           const std::vector<Eigen::VectorXd>& r, int nv) {
   Eigen::VectorXd qdot = Eigen::VectorXd::Zero(nv);
   Eigen::MatrixXd P = Eigen::MatrixXd::Identity(nv, nv);
   for (std::size_t i = 0; i < J.size(); ++i) {
@@ -76,21 +76,27 @@ int main() {
   };
   frame("left_foot", "left_foot", control::kAllAxes, 0);
   frame("right_foot", "right_foot", control::kAllAxes, 0);
-  auto com = std::make_unique<control::CenterOfMassTask>("com", m, std::array<bool, 3>{true, true, false}, 2.0);
+  auto com = std::make_unique<control::CenterOfMassTask>(
+      "com", m, std::array<bool, 3>{true, true, false}, 2.0);
   com->setTarget(model::centerOfMass(m, kin));
   controller.push(std::move(com), 1);
   control::CollisionTask::Settings cs;
   cs.rows = 5;
-  controller.push(std::make_unique<control::CollisionTask>("collision", m.nv, system.layout.capacity(), cs), 2);
-  auto gaze = std::make_unique<control::GazeTask>("gaze", m, system.resolveFrame("head"), Eigen::Vector3d::UnitX(), 2.0);
-  gaze->setTarget(kin.link_position[static_cast<std::size_t>(system.resolveFrame("head"))] + Eigen::Vector3d(1.0, -0.3, -0.4));
+  controller.push(
+      std::make_unique<control::CollisionTask>("collision", m.nv, system.layout.capacity(), cs), 2);
+  auto gaze = std::make_unique<control::GazeTask>("gaze", m, system.resolveFrame("head"),
+                                                  Eigen::Vector3d::UnitX(), 2.0);
+  gaze->setTarget(kin.link_position[static_cast<std::size_t>(system.resolveFrame("head"))] +
+                  Eigen::Vector3d(1.0, -0.3, -0.4));
   controller.push(std::move(gaze), 3);
   const int gripper = system.resolveFrame("right_gripper");
   auto reach = std::make_unique<control::FrameTask>("gripper", m, gripper, control::kAllAxes, 1.0);
-  reach->setTarget(kin.link_position[static_cast<std::size_t>(gripper)] + Eigen::Vector3d(0.25, 0.1, 0.25),
-                   kin.link_rotation[static_cast<std::size_t>(gripper)]);
+  reach->setTarget(
+      kin.link_position[static_cast<std::size_t>(gripper)] + Eigen::Vector3d(0.25, 0.1, 0.25),
+      kin.link_rotation[static_cast<std::size_t>(gripper)]);
   controller.push(std::move(reach), 4);
-  controller.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, q), 5);
+  controller.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, q),
+                  5);
 
   proximity::ProximityData data(*system.setup.proximity);
   sequencer::SampleBuffer buffer(system.layout);
@@ -145,7 +151,8 @@ int main() {
     ours.push_back(us(s0, s1));
     naive.push_back(us(s1, s2));
     if (std::none_of(report.damped.begin(), report.damped.end(), [](bool d) { return d; }))
-      worst_difference = std::max(worst_difference, (reference - ours_qdot).lpNorm<Eigen::Infinity>());
+      worst_difference =
+          std::max(worst_difference, (reference - ours_qdot).lpNorm<Eigen::Infinity>());
     model::integrate(m, q, command, dt, q);
   }
   const double med = percentile(ours, 0.5), p99 = percentile(ours, 0.99);
@@ -153,11 +160,14 @@ int main() {
   std::printf("JVRC-1 floating base, nv = %d, 6 levels, %d pairs + ball, %d cycles\n", m.nv,
               system.layout.self_pairs, cycles);
   std::printf("  ours (projection, Gram eigen):   median %7.1f us   p99 %7.1f us\n", med, p99);
-  std::printf("  in the controller: solves %.1f us median (two at a stack change), whole step %.1f us\n",
-              percentile(in_controller, 0.5), percentile(step_total, 0.5));
+  std::printf(
+      "  in the controller: solves %.1f us median (two at a stack change), whole step %.1f us\n",
+      percentile(in_controller, 0.5), percentile(step_total, 0.5));
   std::printf("  naive (JacobiSVD per level):     median %7.1f us   p99 %7.1f us\n", nmed, np99);
-  std::printf("  ratio naive / ours (median): %.2fx; worst |q̇ difference| when nothing is damped %.2e rad/s\n",
-              nmed / med, worst_difference);
+  std::printf(
+      "  ratio naive / ours (median): %.2fx; worst |q̇ difference| when nothing is damped %.2e "
+      "rad/s\n",
+      nmed / med, worst_difference);
   std::printf("  targets: median <= 50 us %s, p99 <= 150 us %s, >= 3x naive %s\n",
               med <= 50 ? "met" : "NOT met", p99 <= 150 ? "met" : "NOT met",
               nmed / med >= 3 ? "met" : "NOT met");

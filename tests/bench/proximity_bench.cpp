@@ -246,8 +246,8 @@ void runCycle(benchmark::State& state, const std::string& deployment) {
     state.SkipWithError("JVRC-1 not found: set CLEARANCE_SHARED");
     return;
   }
-  const auto setup = proximity::buildProximitySetup(
-      clearance::config::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/" + deployment));
+  const auto setup = proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(
+      testing::sourceDir() + "/config/deployments/" + deployment));
   const auto& m = setup.robot.model;
   const auto path = jointPath(m, 2000);
   model::Data kin(m);

@@ -46,10 +46,9 @@ void readRobot(const YamlReader& in, const YAML::Node& node, RobotConfig& out) {
 
 void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& out) {
   in.onlyKeys(node, "control",
-              {"rate_hz", "lambda", "mu", "kappa", "collision_rows", "damping",
-               "damping_threshold", "max_acceleration", "staleness_states", "stop_ramp",
-               "max_levels", "max_rows", "velocity_limit_scale", "joint_limit_margin",
-               "collision_gain", "transition"});
+              {"rate_hz", "lambda", "mu", "kappa", "collision_rows", "damping", "damping_threshold",
+               "max_acceleration", "staleness_states", "stop_ramp", "max_levels", "max_rows",
+               "velocity_limit_scale", "joint_limit_margin", "collision_gain", "transition"});
   const auto positive = [&](const char* key, double& value, const char* unit) {
     if (const auto n = node[key]) value = in.positive(n, std::string("control.") + key, unit);
   };

@@ -57,7 +57,8 @@ double YamlReader::number(const YAML::Node& node, const std::string& key) const 
 double YamlReader::positive(const YAML::Node& node, const std::string& key,
                             const std::string& unit) const {
   const double v = number(node, key);
-  if (!(v > 0)) fail(node, key, "expected a positive number (" + unit + "), got " + scalarText(node));
+  if (!(v > 0))
+    fail(node, key, "expected a positive number (" + unit + "), got " + scalarText(node));
   return v;
 }
 
@@ -118,7 +119,8 @@ Eigen::Vector3d YamlReader::vector3(const YAML::Node& node, const std::string& k
 Eigen::VectorXd YamlReader::vector(const YAML::Node& node, const std::string& key, int n) const {
   if (!node.IsSequence() || (n >= 0 && static_cast<int>(node.size()) != n))
     fail(node, key,
-         n >= 0 ? "expected a list of " + std::to_string(n) + " numbers" : "expected a list of numbers");
+         n >= 0 ? "expected a list of " + std::to_string(n) + " numbers"
+                : "expected a list of numbers");
   Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
   for (std::size_t i = 0; i < node.size(); ++i)
     v[static_cast<Eigen::Index>(i)] = number(node[i], key);

@@ -56,7 +56,8 @@ void CollisionTask::update(const TaskContext& c) noexcept {
       continue;
     ++active_count_;
     if (s.distance < s.activation)
-      cost_ += weight(s.pair) * (s.distance - s.activation) * (s.distance - s.activation);  // eq. 14
+      cost_ +=
+          weight(s.pair) * (s.distance - s.activation) * (s.distance - s.activation);  // eq. 14
     candidates_.push_back(i);
   }
   jacobian_.setZero();
@@ -83,8 +84,8 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     const double regulation = -half_gain * root;
     scalar_.assign(0, taskVelocity(c, J), regulation);
     error_[0] = root;
-    reference_[0] = scalar_.reference(0, regulation,
-                                      ConstraintRows::brakingRate(J, settings_.max_acceleration), c.dt);
+    reference_[0] = scalar_.reference(
+        0, regulation, ConstraintRows::brakingRate(J, settings_.max_acceleration), c.dt);
     return;
   }
 
@@ -92,7 +93,8 @@ void CollisionTask::update(const TaskContext& c) noexcept {
   // active pairs without one.
   std::sort(candidates_.begin(), candidates_.end(), [&](int a, int b) {
     return c.samples[a].distance < c.samples[b].distance ||
-           (c.samples[a].distance == c.samples[b].distance && c.samples[a].pair < c.samples[b].pair);
+           (c.samples[a].distance == c.samples[b].distance &&
+            c.samples[a].pair < c.samples[b].pair);
   });
   pairs_.resetOverflow();
   for (int i : candidates_) {
@@ -109,8 +111,8 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     const double e = s->distance - (s->activation + hold);
     error_[r] = e;
     jacobian_.row(r) = g.transpose();
-    reference_[r] = pairs_.reference(r, -half_gain * e,
-                                     ConstraintRows::brakingRate(g, settings_.max_acceleration), c.dt);
+    reference_[r] = pairs_.reference(
+        r, -half_gain * e, ConstraintRows::brakingRate(g, settings_.max_acceleration), c.dt);
   }
 }
 

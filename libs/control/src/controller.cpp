@@ -19,21 +19,30 @@ double microseconds(Clock::time_point a, Clock::time_point b) {
 
 const char* safetyStateName(SafetyState state) {
   switch (state) {
-    case SafetyState::Running: return "running";
-    case SafetyState::Stopping: return "stopping";
-    case SafetyState::Holding: return "holding";
+    case SafetyState::Running:
+      return "running";
+    case SafetyState::Stopping:
+      return "stopping";
+    case SafetyState::Holding:
+      return "holding";
   }
   return "?";
 }
 
 const char* faultName(Fault fault) {
   switch (fault) {
-    case Fault::None: return "none";
-    case Fault::StateStale: return "state stale";
-    case Fault::StateInvalid: return "state invalid";
-    case Fault::ProximityStale: return "proximity stale";
-    case Fault::ProximityInvalid: return "proximity invalid";
-    case Fault::OutputInvalid: return "output invalid";
+    case Fault::None:
+      return "none";
+    case Fault::StateStale:
+      return "state stale";
+    case Fault::StateInvalid:
+      return "state invalid";
+    case Fault::ProximityStale:
+      return "proximity stale";
+    case Fault::ProximityInvalid:
+      return "proximity invalid";
+    case Fault::OutputInvalid:
+      return "output invalid";
   }
   return "?";
 }
@@ -49,8 +58,7 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
       kinematics_(model),
       stack_(settings.max_levels, settings.max_rows, model.nv),
       solve_report_(settings.max_levels),
-      velocity_limit_(Eigen::VectorXd::Constant(model.nv,
-                                                std::numeric_limits<double>::infinity())),
+      velocity_limit_(Eigen::VectorXd::Constant(model.nv, std::numeric_limits<double>::infinity())),
       joint_blend_(Eigen::VectorXd::Zero(model.nv)),
       dq_(Eigen::VectorXd::Zero(model.nv)),
       q_current_(model.neutralConfiguration()),
@@ -87,11 +95,11 @@ void Controller::push(std::unique_ptr<Task> task, int level) {
     throw std::invalid_argument("push: a task named '" + task->name() + "' is in the stack");
   if (task->jacobian().cols() != model_.nv)
     throw std::invalid_argument("push: task '" + task->name() + "' has a Jacobian of " +
-                                std::to_string(task->jacobian().cols()) + " columns, expected nv = " +
-                                std::to_string(model_.nv));
+                                std::to_string(task->jacobian().cols()) +
+                                " columns, expected nv = " + std::to_string(model_.nv));
   if (static_cast<int>(entries_.size()) >= settings_.max_tasks)
-    throw std::invalid_argument("push: the stack holds max_tasks = " +
-                                std::to_string(settings_.max_tasks) + " tasks");
+    throw std::invalid_argument(
+        "push: the stack holds max_tasks = " + std::to_string(settings_.max_tasks) + " tasks");
   int rows = task->rows(), levels = 1;
   bool level_exists = false;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
@@ -104,13 +112,14 @@ void Controller::push(std::unique_ptr<Task> task, int level) {
   if (level_exists) --levels;
   if (rows > settings_.max_rows)
     throw std::invalid_argument("push: level " + std::to_string(level) + " would have " +
-                                std::to_string(rows) + " rows, above max_rows = " +
-                                std::to_string(settings_.max_rows));
+                                std::to_string(rows) +
+                                " rows, above max_rows = " + std::to_string(settings_.max_rows));
   if (levels > settings_.max_levels)
-    throw std::invalid_argument("push: the stack would have " + std::to_string(levels) +
-                                " levels, above max_levels = " +
-                                std::to_string(settings_.max_levels));
-  // Keep entries sorted by level, push order within a level; the reserve makes this allocation-free.
+    throw std::invalid_argument(
+        "push: the stack would have " + std::to_string(levels) +
+        " levels, above max_levels = " + std::to_string(settings_.max_levels));
+  // Keep entries sorted by level, push order within a level; the reserve makes this
+  // allocation-free.
   auto at = std::upper_bound(entries_.begin(), entries_.end(), level,
                              [](int l, const Entry& e) { return l < e.level; });
   entries_.insert(at, Entry{std::move(task), level});
@@ -142,7 +151,9 @@ bool Controller::setLevel(const std::string& name, int level) {
   return false;
 }
 
-void Controller::notifyUpdate() { markChange(Change::Update); }
+void Controller::notifyUpdate() {
+  markChange(Change::Update);
+}
 
 void Controller::markChange(Change change) {
   if (change == Change::Remove || pending_ == Change::None) pending_ = change;
@@ -188,12 +199,13 @@ Fault Controller::checkInputs(const StateInput& state, const ProximityInput& pro
   return Fault::None;
 }
 
-void Controller::correctSamples(const ProximityInput& proximity, const Eigen::VectorXd& q) noexcept {
+void Controller::correctSamples(const ProximityInput& proximity,
+                                const Eigen::VectorXd& q) noexcept {
   // δ(q) ≈ δ(q_p) + ∇δ·(q ⊖ q_p): a frame N states old is brought to the current state.
   const std::size_t n = history_seq_.size();
   const std::size_t slot = static_cast<std::size_t>(proximity.state_seq % n);
-  const bool corrected = history_seq_[slot] == proximity.state_seq &&
-                         proximity.state_seq != last_state_seq_;
+  const bool corrected =
+      history_seq_[slot] == proximity.state_seq && proximity.state_seq != last_state_seq_;
   if (corrected) model::difference(model_, history_q_[slot], q, dq_);
   corrected_count_ = proximity.count;
   for (int i = 0; i < proximity.count; ++i) {
@@ -224,8 +236,8 @@ void Controller::assemble(double decay) noexcept {
 void Controller::rampDown() noexcept {
   // Linear ramp from the command at detection to zero over the stop ramp, timed from detection.
   const double elapsed = time_ - ramp_start_ + settings_.dt;
-  const double duration = std::max(stop_ramp_, ramp_from_.lpNorm<Eigen::Infinity>() /
-                                                   settings_.max_acceleration);
+  const double duration =
+      std::max(stop_ramp_, ramp_from_.lpNorm<Eigen::Infinity>() / settings_.max_acceleration);
   const double factor = std::max(0.0, 1.0 - elapsed / duration);
   command_ = factor * ramp_from_;
   if (factor == 0.0) safety_ = SafetyState::Holding;
@@ -243,8 +255,10 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
       last_fault_ = fault;
       blending_ = false;
     }
-    if (safety_ == SafetyState::Stopping) rampDown();
-    else command_.setZero();
+    if (safety_ == SafetyState::Stopping)
+      rampDown();
+    else
+      command_.setZero();
     report_.fault = fault;
     report_.safety = safety_;
     previous_ = command_;
@@ -282,9 +296,9 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   }
   // A new row keeps q̇ by itself (it starts from its current task velocity) unless a joint-space
   // blend is running, which the row cannot see: then the blend is re-based (eq. 7).
-  const Change row_change = rows.released > 0                  ? Change::Remove
+  const Change row_change = rows.released > 0                ? Change::Remove
                             : rows.assigned > 0 && blending_ ? Change::Update
-                                                               : Change::None;
+                                                             : Change::None;
   if (row_change != Change::None) {
     if (pending_ == Change::None) report_.rows_changed = true;
     markChange(row_change);

@@ -169,8 +169,8 @@ JointLimitTask::JointLimitTask(std::string name, const model::Model& model, doub
     if (j.v_index < 0 || j.type == model::JointType::Floating) continue;
     if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.upper > j.lower)) continue;
     const double range = j.upper - j.lower;
-    bounds_.push_back({j.q_index, j.v_index, j.lower + margin * range, j.upper - margin * range,
-                       range});
+    bounds_.push_back(
+        {j.q_index, j.v_index, j.lower + margin * range, j.upper - margin * range, range});
   }
 }
 

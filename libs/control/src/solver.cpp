@@ -115,8 +115,10 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     report.rank[static_cast<std::size_t>(i)] = rank;
     // q̇ += Aᵀ U f Uᵀ res (eq. 4);  P −= Aᵀ U f Uᵀ A (eq. 5), the last level's on request.
     qdot.noalias() += C.transpose() * y;
-    if (i + 1 < stack.count) P_.noalias() -= C.transpose() * B;
-    else pending_rows_ = m;
+    if (i + 1 < stack.count)
+      P_.noalias() -= C.transpose() * B;
+    else
+      pending_rows_ = m;
   }
 }
 

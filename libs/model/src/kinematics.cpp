@@ -329,7 +329,8 @@ void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
 }
 
 void difference(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                const Eigen::Ref<const Eigen::VectorXd>& q1, Eigen::Ref<Eigen::VectorXd> v) noexcept {
+                const Eigen::Ref<const Eigen::VectorXd>& q1,
+                Eigen::Ref<Eigen::VectorXd> v) noexcept {
   for (const Joint& j : model.joints) {
     if (j.q_index < 0) continue;
     if (j.type != JointType::Floating) {
@@ -348,7 +349,8 @@ void difference(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q0,
     const Eigen::Vector3d w = relative.angle() * relative.axis();
     Eigen::Matrix3d dR, V;
     so3ExpAndV(w, dR, V);
-    v.segment<3>(j.v_index) = V.inverse() * (R0.transpose() * (q1.segment<3>(k) - q0.segment<3>(k)));
+    v.segment<3>(j.v_index) =
+        V.inverse() * (R0.transpose() * (q1.segment<3>(k) - q0.segment<3>(k)));
     v.segment<3>(j.v_index + 3) = w;
   }
 }

@@ -40,26 +40,33 @@ std::string svgPlot(const std::string& title, const std::string& x_label,
   y0 -= pad;
   y1 += pad;
   const auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (W - left - right); };
-  const auto py = [&](double y) { return H - bottom - (Y(y) - y0) / (y1 - y0) * (H - top - bottom); };
+  const auto py = [&](double y) {
+    return H - bottom - (Y(y) - y0) / (y1 - y0) * (H - top - bottom);
+  };
   std::ostringstream s;
   s << std::setprecision(5);
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-  s << "<text x='" << W / 2 << "' y='20' text-anchor='middle' font-size='14'>" << title << "</text>\n";
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
+       "fill='white'/>\n";
+  s << "<text x='" << W / 2 << "' y='20' text-anchor='middle' font-size='14'>" << title
+    << "</text>\n";
   s << "<rect x='" << left << "' y='" << top << "' width='" << W - left - right << "' height='"
     << H - top - bottom << "' fill='none' stroke='black'/>\n";
   for (int k = 0; k <= 4; ++k) {
     const double xv = x0 + k * (x1 - x0) / 4, yv = y0 + k * (y1 - y0) / 4;
-    s << "<text x='" << px(xv) << "' y='" << H - bottom + 16 << "' text-anchor='middle'>" << xv << "</text>\n";
+    s << "<text x='" << px(xv) << "' y='" << H - bottom + 16 << "' text-anchor='middle'>" << xv
+      << "</text>\n";
     const double ypix = H - bottom - k * (H - top - bottom) / 4;
     s << "<text x='" << left - 6 << "' y='" << ypix + 4 << "' text-anchor='end'>"
       << (log_y ? "1e" : "") << yv << "</text>\n";
     s << "<line x1='" << left << "' x2='" << W - right << "' y1='" << ypix << "' y2='" << ypix
       << "' stroke='#ddd'/>\n";
   }
-  s << "<text x='" << (left + W - right) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>" << x_label << "</text>\n";
-  s << "<text x='16' y='" << (top + H - bottom) / 2 << "' text-anchor='middle' transform='rotate(-90 16 "
-    << (top + H - bottom) / 2 << ")'>" << y_label << "</text>\n";
+  s << "<text x='" << (left + W - right) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>"
+    << x_label << "</text>\n";
+  s << "<text x='16' y='" << (top + H - bottom) / 2
+    << "' text-anchor='middle' transform='rotate(-90 16 " << (top + H - bottom) / 2 << ")'>"
+    << y_label << "</text>\n";
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const char* color = kColors[c % 10];
     s << "<path fill='none' stroke='" << color << "' stroke-width='1.5' d='";
@@ -105,7 +112,8 @@ void Series::add(double t, const control::Controller& controller,
     const PairRef& p = watch[w];
     const Eigen::VectorXd* g = nullptr;
     if (p.body_b >= 0) {
-      const auto& r = data.self_pairs[static_cast<std::size_t>(system.selfPair(p.body_a, p.body_b))];
+      const auto& r =
+          data.self_pairs[static_cast<std::size_t>(system.selfPair(p.body_a, p.body_b))];
       d = r.distance;
       g = &r.gradient;
     } else {
@@ -119,8 +127,9 @@ void Series::add(double t, const control::Controller& controller,
       }
     }
     watch_distance_[w].push_back(d);
-    if (w == 0) gradient_.emplace_back(g ? std::vector<double>(g->data(), g->data() + g->size())
-                                         : std::vector<double>());
+    if (w == 0)
+      gradient_.emplace_back(g ? std::vector<double>(g->data(), g->data() + g->size())
+                               : std::vector<double>());
   }
   (void)fresh;
 }
@@ -130,9 +139,11 @@ void Series::write(const std::string& dir, const SimResult& result,
   const std::size_t n = t_.size();
   std::ofstream csv(dir + "/timeseries.csv");
   csv << std::setprecision(9) << "time";
-  for (const auto& name : task_order) csv << ",error:" << name;
+  for (const auto& name : task_order)
+    csv << ",error:" << name;
   csv << ",min_distance";
-  for (const auto& w : watch_names_) csv << ",distance:" << w;
+  for (const auto& w : watch_names_)
+    csv << ",distance:" << w;
   csv << ",qdot_norm,safety,event\n";
   std::map<std::size_t, std::string> events;
   for (const auto& tr : result.transitions)
@@ -145,7 +156,8 @@ void Series::write(const std::string& dir, const SimResult& result,
       if (i < v.size() && std::isfinite(v[i])) csv << v[i];
     }
     csv << "," << min_distance_[i];
-    for (const auto& w : watch_distance_) csv << "," << w[i];
+    for (const auto& w : watch_distance_)
+      csv << "," << w[i];
     csv << "," << qdot_norm_[i] << "," << safety_[i] << ",";
     const auto e = events.find(i);
     if (e != events.end()) csv << "\"" << e->second << "\"";
@@ -169,9 +181,11 @@ void Series::write(const std::string& dir, const SimResult& result,
     std::ofstream g(dir + "/gradients.csv");
     g << std::setprecision(9);
     std::size_t nv = 0;
-    for (const auto& row : gradient_) nv = std::max(nv, row.size());
+    for (const auto& row : gradient_)
+      nv = std::max(nv, row.size());
     g << "time";
-    for (std::size_t c = 0; c < nv; ++c) g << ",v" << c;
+    for (std::size_t c = 0; c < nv; ++c)
+      g << ",v" << c;
     g << "\n";
     std::vector<double> peak(nv, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -185,8 +199,10 @@ void Series::write(const std::string& dir, const SimResult& result,
     }
     // The components that move most (the paper plots the right arm's).
     std::vector<std::size_t> order(nv);
-    for (std::size_t c = 0; c < nv; ++c) order[c] = c;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return peak[a] > peak[b]; });
+    for (std::size_t c = 0; c < nv; ++c)
+      order[c] = c;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return peak[a] > peak[b]; });
     std::vector<Curve> curves;
     for (std::size_t k = 0; k < std::min<std::size_t>(8, nv); ++k) {
       Curve c{"v" + std::to_string(order[k]), t_, {}};
@@ -194,8 +210,8 @@ void Series::write(const std::string& dir, const SimResult& result,
         c.y.push_back(order[k] < gradient_[i].size() ? gradient_[i][order[k]] : kNaN);
       curves.push_back(std::move(c));
     }
-    std::ofstream(dir + "/gradients.svg")
-        << svgPlot(result.scenario + ": gradient of " + watch_names_[0], "t (s)", "dδ/dq (m/rad)", curves);
+    std::ofstream(dir + "/gradients.svg") << svgPlot(
+        result.scenario + ": gradient of " + watch_names_[0], "t (s)", "dδ/dq (m/rad)", curves);
   }
 }
 

@@ -11,9 +11,9 @@ namespace {
 
 using config::YamlReader;
 
-const std::set<std::string> kTaskTypes = {"frame",  "position",     "orientation", "com",
-                                          "posture", "gaze",        "joint_limits", "collision",
-                                          "distance"};
+const std::set<std::string> kTaskTypes = {"frame",        "position",  "orientation",
+                                          "com",          "posture",   "gaze",
+                                          "joint_limits", "collision", "distance"};
 
 class ScenarioReader {
  public:
@@ -23,8 +23,9 @@ class ScenarioReader {
     const std::string name = in_.text(node, key);
     const int link = sys_.resolveFrame(name);
     if (link < 0)
-      in_.fail(node, key, "'" + name + "' is neither a role (" + sys_.roleList() +
-                              ") nor a link of the robot");
+      in_.fail(
+          node, key,
+          "'" + name + "' is neither a role (" + sys_.roleList() + ") nor a link of the robot");
     return link;
   }
 
@@ -46,13 +47,16 @@ class ScenarioReader {
     if (b >= 0) {
       ref.body_b = b;
       if (must_be_checked && sys_.selfPair(ref.body_a, b) < 0)
-        in_.fail(node, key, "pair [" + names.first + ", " + names.second +
-                                "] is not checked by the deployment (add it to proximity.pairs)");
+        in_.fail(node, key,
+                 "pair [" + names.first + ", " + names.second +
+                     "] is not checked by the deployment (add it to proximity.pairs)");
     } else if (isObstacle(names.second)) {
       ref.obstacle = names.second;
     } else {
-      in_.fail(node, key, "'" + names.second + "' is not a role or link with a collision body, "
-                          "nor an obstacle of the deployment");
+      in_.fail(node, key,
+               "'" + names.second +
+                   "' is not a role or link with a collision body, "
+                   "nor an obstacle of the deployment");
     }
     return ref;
   }
@@ -100,9 +104,10 @@ class ScenarioReader {
   }
 
   TaskSpec task(const YAML::Node& node, const std::string& key) const {
-    in_.onlyKeys(node, key,
-                 {"name", "type", "level", "gain", "frame", "reference_frame", "offset", "axes",
-                  "target", "axis", "joints", "form", "rows", "pairs", "pair", "margin", "weights"});
+    in_.onlyKeys(
+        node, key,
+        {"name", "type", "level", "gain", "frame", "reference_frame", "offset", "axes", "target",
+         "axis", "joints", "form", "rows", "pairs", "pair", "margin", "weights"});
     TaskSpec t;
     t.line = node.Mark().line + 1;
     t.name = in_.text(in_.require(node, "name", key + ".name", "a task name"), key + ".name");
@@ -114,13 +119,15 @@ class ScenarioReader {
         list += (list.empty() ? "" : ", ") + k;
       in_.fail(type, key + ".type", "unknown task type '" + t.type + "'; expected one of " + list);
     }
-    if (node["level"]) t.level = static_cast<int>(in_.integer(node["level"], key + ".level", 0, 63));
+    if (node["level"])
+      t.level = static_cast<int>(in_.integer(node["level"], key + ".level", 0, 63));
     if (node["gain"]) t.gain = in_.nonNegative(node["gain"], key + ".gain");
-    const bool framed = t.type == "frame" || t.type == "position" || t.type == "orientation" ||
-                        t.type == "gaze";
-    if (framed) t.link = frame(in_.require(node, "frame", key + ".frame", "a role or link"),
-                               key + ".frame");
-    else if (node["frame"]) in_.fail(node["frame"], key + ".frame", "not used by type " + t.type);
+    const bool framed =
+        t.type == "frame" || t.type == "position" || t.type == "orientation" || t.type == "gaze";
+    if (framed)
+      t.link = frame(in_.require(node, "frame", key + ".frame", "a role or link"), key + ".frame");
+    else if (node["frame"])
+      in_.fail(node["frame"], key + ".frame", "not used by type " + t.type);
     if (node["reference_frame"])
       t.reference_link = frame(node["reference_frame"], key + ".reference_frame");
     if (node["offset"]) t.offset = in_.vector3(node["offset"], key + ".offset");
@@ -134,8 +141,8 @@ class ScenarioReader {
         const std::string v = in_.text(item, key + ".axes");
         const auto it = std::find(names.begin(), names.end(), v);
         if (it == names.end() || (t.type == "com" && it - names.begin() >= 3))
-          in_.fail(item, key + ".axes", "'" + v + "'; expected x, y, z" +
-                                            (t.type == "com" ? "" : ", rx, ry or rz"));
+          in_.fail(item, key + ".axes",
+                   "'" + v + "'; expected x, y, z" + (t.type == "com" ? "" : ", rx, ry or rz"));
         t.axes[static_cast<std::size_t>(it - names.begin())] = true;
       }
     }
@@ -163,9 +170,12 @@ class ScenarioReader {
     }
     if (const auto f = node["form"]) {
       const std::string v = in_.text(f, key + ".form");
-      if (v == "scalar") t.form = control::CollisionTask::Form::Scalar;
-      else if (v == "multi") t.form = control::CollisionTask::Form::Multi;
-      else in_.fail(f, key + ".form", "'" + v + "'; expected scalar or multi");
+      if (v == "scalar")
+        t.form = control::CollisionTask::Form::Scalar;
+      else if (v == "multi")
+        t.form = control::CollisionTask::Form::Multi;
+      else
+        in_.fail(f, key + ".form", "'" + v + "'; expected scalar or multi");
     }
     if (node["rows"]) t.rows = static_cast<int>(in_.integer(node["rows"], key + ".rows", 1, 64));
     if (const auto p = node["pairs"]) {
@@ -178,11 +188,13 @@ class ScenarioReader {
     if (node["margin"]) t.margin = in_.nonNegative(node["margin"], key + ".margin");
     if (const auto w = node["weights"]) {
       if (t.type != "collision") in_.fail(w, key + ".weights", "only collision tasks have weights");
-      if (!w.IsSequence()) in_.fail(w, key + ".weights", "expected a list of {pair: [A, B], weight: W}");
+      if (!w.IsSequence())
+        in_.fail(w, key + ".weights", "expected a list of {pair: [A, B], weight: W}");
       for (const auto& item : w) {
         in_.onlyKeys(item, key + ".weights[]", {"pair", "weight"});
         t.weights.emplace_back(
-            pair(in_.require(item, "pair", key + ".weights[].pair", "[A, B]"), key + ".weights[].pair", true),
+            pair(in_.require(item, "pair", key + ".weights[].pair", "[A, B]"),
+                 key + ".weights[].pair", true),
             in_.positive(in_.require(item, "weight", key + ".weights[].weight", "a weight"),
                          key + ".weights[].weight", "weight"));
         if (t.weights.back().first.body_b < 0)
@@ -232,8 +244,9 @@ class ScenarioReader {
       return a;
     }
     if (!node.IsMap() || node.size() != 1)
-      in_.fail(node, key, "expected one of push, remove, update, move_target, set_level, "
-                          "add_obstacle, move_obstacle, remove_obstacle, fault, walk");
+      in_.fail(node, key,
+               "expected one of push, remove, update, move_target, set_level, "
+               "add_obstacle, move_obstacle, remove_obstacle, fault, walk");
     const std::string verb = node.begin()->first.as<std::string>();
     const YAML::Node v = node.begin()->second;
     const std::string k = key + "." + verb;
@@ -260,15 +273,17 @@ class ScenarioReader {
     } else if (verb == "add_obstacle") {
       a.kind = Action::Kind::AddObstacle;
       // Same fields as proximity.obstacles entries; read through a one-entry deployment section.
-      in_.onlyKeys(v, k, {"name", "shape", "radius", "length", "size", "points", "frame", "pose",
-                          "activation_distance"});
+      in_.onlyKeys(v, k,
+                   {"name", "shape", "radius", "length", "size", "points", "frame", "pose",
+                    "activation_distance"});
       a.obstacle.name = in_.text(in_.require(v, "name", k + ".name", "a name"), k + ".name");
       a.obstacle.shape = "sphere";
-      a.obstacle.radius = in_.positive(in_.require(v, "radius", k + ".radius", "a radius (m)"),
-                                       k + ".radius", "m");
+      a.obstacle.radius =
+          in_.positive(in_.require(v, "radius", k + ".radius", "a radius (m)"), k + ".radius", "m");
       if (v["shape"] && in_.text(v["shape"], k + ".shape") != "sphere")
-        in_.fail(v["shape"], k + ".shape", "scenarios add spheres; declare other shapes in the "
-                                           "deployment's proximity.obstacles");
+        in_.fail(v["shape"], k + ".shape",
+                 "scenarios add spheres; declare other shapes in the "
+                 "deployment's proximity.obstacles");
       a.obstacle.pose << 0, 0, 0, 0, 0, 0, 1;
       if (v["pose"]) a.obstacle.pose.head<3>() = in_.vector3(v["pose"], k + ".pose");
       if (v["activation_distance"])
@@ -286,8 +301,9 @@ class ScenarioReader {
         if (v["offset"]) a.target->position = in_.vector3(v["offset"], k + ".offset");
       } else {
         a.target->kind = TargetSpec::Kind::Absolute;
-        a.target->position = in_.vector3(
-            in_.require(v, "position", k + ".position", "[x, y, z] or frame + offset"), k + ".position");
+        a.target->position =
+            in_.vector3(in_.require(v, "position", k + ".position", "[x, y, z] or frame + offset"),
+                        k + ".position");
       }
     } else if (verb == "remove_obstacle") {
       a.kind = Action::Kind::RemoveObstacle;
@@ -295,21 +311,29 @@ class ScenarioReader {
     } else if (verb == "fault") {
       a.kind = Action::Kind::Fault;
       in_.onlyKeys(v, k, {"input", "kind", "for"});
-      const std::string input = in_.text(in_.require(v, "input", k + ".input", "proximity or state"),
-                                         k + ".input");
-      if (input == "proximity") a.fault.input = FaultSpec::Input::Proximity;
-      else if (input == "state") a.fault.input = FaultSpec::Input::State;
-      else in_.fail(v["input"], k + ".input", "'" + input + "'; expected proximity or state");
-      const std::string kind = in_.text(in_.require(v, "kind", k + ".kind", "stale or nan"),
-                                        k + ".kind");
-      if (kind == "stale") a.fault.kind = FaultSpec::Kind::Stale;
-      else if (kind == "nan") a.fault.kind = FaultSpec::Kind::NaN;
-      else in_.fail(v["kind"], k + ".kind", "'" + kind + "'; expected stale or nan");
+      const std::string input =
+          in_.text(in_.require(v, "input", k + ".input", "proximity or state"), k + ".input");
+      if (input == "proximity")
+        a.fault.input = FaultSpec::Input::Proximity;
+      else if (input == "state")
+        a.fault.input = FaultSpec::Input::State;
+      else
+        in_.fail(v["input"], k + ".input", "'" + input + "'; expected proximity or state");
+      const std::string kind =
+          in_.text(in_.require(v, "kind", k + ".kind", "stale or nan"), k + ".kind");
+      if (kind == "stale")
+        a.fault.kind = FaultSpec::Kind::Stale;
+      else if (kind == "nan")
+        a.fault.kind = FaultSpec::Kind::NaN;
+      else
+        in_.fail(v["kind"], k + ".kind", "'" + kind + "'; expected stale or nan");
       if (v["for"]) a.fault.duration = in_.positive(v["for"], k + ".for", "s");
     } else if (verb == "walk") {
       a.kind = Action::Kind::Walk;
-      in_.onlyKeys(v, k, {"steps", "length", "duration", "height", "left_foot", "right_foot", "com"});
-      if (v["steps"]) a.walk.steps = static_cast<int>(in_.integer(v["steps"], k + ".steps", 1, 100));
+      in_.onlyKeys(v, k,
+                   {"steps", "length", "duration", "height", "left_foot", "right_foot", "com"});
+      if (v["steps"])
+        a.walk.steps = static_cast<int>(in_.integer(v["steps"], k + ".steps", 1, 100));
       if (v["length"]) a.walk.length = in_.number(v["length"], k + ".length");
       if (v["duration"]) a.walk.duration = in_.positive(v["duration"], k + ".duration", "s");
       if (v["height"]) a.walk.height = in_.nonNegative(v["height"], k + ".height");
@@ -317,9 +341,11 @@ class ScenarioReader {
       if (v["right_foot"]) a.walk.right_foot = in_.text(v["right_foot"], k + ".right_foot");
       if (v["com"]) a.walk.com = in_.text(v["com"], k + ".com");
     } else {
-      in_.fail(node, key, "unknown action '" + verb + "'; expected push, remove, update, "
-                          "move_target, set_level, add_obstacle, move_obstacle, remove_obstacle, "
-                          "fault or walk");
+      in_.fail(node, key,
+               "unknown action '" + verb +
+                   "'; expected push, remove, update, "
+                   "move_target, set_level, add_obstacle, move_obstacle, remove_obstacle, "
+                   "fault or walk");
     }
     return a;
   }
@@ -360,7 +386,8 @@ Scenario loadScenario(const std::string& path, const System& system) {
       Step step;
       step.line = item.Mark().line + 1;
       step.name = item["name"] ? in.text(item["name"], key + ".name") : key;
-      step.when = read.condition(in.require(item, "when", key + ".when", "a condition"), key + ".when");
+      step.when =
+          read.condition(in.require(item, "when", key + ".when", "a condition"), key + ".when");
       if (step.when.kind == Condition::Kind::After && !step_names.count(step.when.name))
         in.fail(item["when"], key + ".when.after", "no earlier step '" + step.when.name + "'");
       const YAML::Node actions = in.require(item, "do", key + ".do", "a list of actions");
@@ -370,8 +397,9 @@ Scenario loadScenario(const std::string& path, const System& system) {
         step.actions.push_back(read.action(a, key + ".do[" + std::to_string(j++) + "]"));
         const Action& act = step.actions.back();
         if (act.kind == Action::Kind::Push) names.insert(act.task.name);
-        const bool names_task = act.kind == Action::Kind::Remove || act.kind == Action::Kind::Update ||
-                                act.kind == Action::Kind::MoveTarget || act.kind == Action::Kind::SetLevel;
+        const bool names_task =
+            act.kind == Action::Kind::Remove || act.kind == Action::Kind::Update ||
+            act.kind == Action::Kind::MoveTarget || act.kind == Action::Kind::SetLevel;
         if (names_task && !names.count(act.name))
           in.fail(a, key + ".do", "no task '" + act.name + "' defined before this step");
       }
@@ -390,8 +418,10 @@ Scenario loadScenario(const std::string& path, const System& system) {
       } else if (item.IsMap() && item["error_below"]) {
         c.kind = SuccessClause::Kind::ErrorBelow;
         const auto e = item["error_below"];
-        c.name = in.text(in.require(e, "task", "success.error_below.task", "a task"), "success.error_below.task");
-        if (!names.count(c.name)) in.fail(e, "success.error_below.task", "no task '" + c.name + "'");
+        c.name = in.text(in.require(e, "task", "success.error_below.task", "a task"),
+                         "success.error_below.task");
+        if (!names.count(c.name))
+          in.fail(e, "success.error_below.task", "no task '" + c.name + "'");
         c.value = in.nonNegative(in.require(e, "value", "success.error_below.value", "a number"),
                                  "success.error_below.value");
       } else if (item.IsMap() && item["reached"]) {

@@ -29,7 +29,8 @@ double percentile(std::vector<double> v, double p) {
 
 /// The simulated robot: integrates the command and stops at the joint limits (DESIGN.md's
 /// default robot-state).
-void integrateRobot(const model::Model& m, Eigen::VectorXd& q, const Eigen::VectorXd& v, double dt) {
+void integrateRobot(const model::Model& m, Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                    double dt) {
   model::integrate(m, q, v, dt, q);
   for (const model::Joint& j : m.joints) {
     if (j.q_index < 0 || j.type == model::JointType::Floating) continue;
@@ -49,21 +50,27 @@ class Run {
       : options_(options), system_(deployment) {
     const std::string path = options.scenario.empty() ? deployment.scenario : options.scenario;
     if (path.empty())
-      throw config::ConfigError(deployment.path + ": scenario: no scenario named (give --scenario "
+      throw config::ConfigError(deployment.path +
+                                ": scenario: no scenario named (give --scenario "
                                 "or a scenario: section)");
     scenario_ = loadScenario(path, system_);
     settings_ = system_.controller_settings;
     if (!options.transition.empty()) {
-      if (options.transition == "plain") settings_.transition = control::Transition::Plain;
-      else if (options.transition == "joint") settings_.transition = control::Transition::Joint;
-      else if (options.transition == "task") settings_.transition = control::Transition::Task;
-      else throw config::ConfigError("--transition: '" + options.transition +
-                                     "'; expected task, joint or plain");
+      if (options.transition == "plain")
+        settings_.transition = control::Transition::Plain;
+      else if (options.transition == "joint")
+        settings_.transition = control::Transition::Joint;
+      else if (options.transition == "task")
+        settings_.transition = control::Transition::Task;
+      else
+        throw config::ConfigError("--transition: '" + options.transition +
+                                  "'; expected task, joint or plain");
     }
     if (options.proximity_lag < 0 || options.proximity_lag >= settings_.staleness_states)
-      throw config::ConfigError("--proximity-lag " + std::to_string(options.proximity_lag) +
-                                ": expected 0 <= N < the staleness bound control.staleness_states = " +
-                                std::to_string(settings_.staleness_states));
+      throw config::ConfigError(
+          "--proximity-lag " + std::to_string(options.proximity_lag) +
+          ": expected 0 <= N < the staleness bound control.staleness_states = " +
+          std::to_string(settings_.staleness_states));
     const auto& m = system_.model();
     controller_ = std::make_unique<control::Controller>(m, settings_, system_.layout.capacity());
     frames_.reserve(static_cast<std::size_t>(options.proximity_lag + 1));
@@ -103,10 +110,12 @@ class Run {
 
   void updateAlwaysExact() {
     // Pairs that distance tasks name are computed exactly every cycle (never culled).
-    for (auto& f : frames_) std::fill(f->always_exact.begin(), f->always_exact.end(), 0);
+    for (auto& f : frames_)
+      std::fill(f->always_exact.begin(), f->always_exact.end(), 0);
     for (int i = 0; i < controller_->taskCount(); ++i)
       if (const auto* d = dynamic_cast<const control::DistanceTask*>(&controller_->task(i)))
-        for (auto& f : frames_) f->always_exact[d->pair()] = 1;
+        for (auto& f : frames_)
+          f->always_exact[d->pair()] = 1;
   }
 
   /// Names the stack change the next step's transition reports.
@@ -171,7 +180,8 @@ double Run::pairDistance(const PairRef& p) const {
 
 bool Run::conditionHolds(const Condition& c, double t, std::size_t index) const {
   switch (c.kind) {
-    case Condition::Kind::Time: return t >= c.value - 1e-12;
+    case Condition::Kind::Time:
+      return t >= c.value - 1e-12;
     case Condition::Kind::After: {
       for (std::size_t i = 0; i < index; ++i)
         if (scenario_.steps[i].name == c.name && fired_[i] >= 0)
@@ -182,7 +192,8 @@ bool Run::conditionHolds(const Condition& c, double t, std::size_t index) const 
       const control::Task* task = controller_->find(c.name);
       return task && controller_->time() > 0 && task->errorNorm() < c.value;
     }
-    case Condition::Kind::DistanceBelow: return pairDistance(c.pair) < c.value;
+    case Condition::Kind::DistanceBelow:
+      return pairDistance(c.pair) < c.value;
     case Condition::Kind::Event:
       return std::find(raised_.begin(), raised_.end(), c.name) != raised_.end();
   }
@@ -192,7 +203,9 @@ bool Run::conditionHolds(const Condition& c, double t, std::size_t index) const 
 void Run::apply(const Action& a, double t) {
   auto& obstacles = *system_.setup.obstacles;
   switch (a.kind) {
-    case Action::Kind::Push: push(a.task); break;
+    case Action::Kind::Push:
+      push(a.task);
+      break;
     case Action::Kind::Remove:
       if (options_.no_avoidance && !controller_->find(a.name)) break;
       controller_->remove(a.name);
@@ -213,7 +226,8 @@ void Run::apply(const Action& a, double t) {
       noteStackEvent("reorder " + a.name);
       break;
     case Action::Kind::AddObstacle:
-      obstacles.add(proximity::makeObstacle(a.obstacle, system_.model(), 0.1));
+      obstacles.add(proximity::makeObstacle(a.obstacle, system_.model(),
+                                            proximity::kDefaultObstacleActivation));
       break;
     case Action::Kind::MoveObstacle: {
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -221,12 +235,15 @@ void Run::apply(const Action& a, double t) {
       obstacles.move(a.name, pose);
       break;
     }
-    case Action::Kind::RemoveObstacle: obstacles.remove(a.name); break;
+    case Action::Kind::RemoveObstacle:
+      obstacles.remove(a.name);
+      break;
     case Action::Kind::Fault:
       faults_.push_back({a.fault, t + a.fault.duration});
-      result_.safety.push_back({t, std::string("fault injected: ") +
-                                       (a.fault.input == FaultSpec::Input::State ? "state " : "proximity ") +
-                                       (a.fault.kind == FaultSpec::Kind::NaN ? "nan" : "stale")});
+      result_.safety.push_back(
+          {t, std::string("fault injected: ") +
+                  (a.fault.input == FaultSpec::Input::State ? "state " : "proximity ") +
+                  (a.fault.kind == FaultSpec::Kind::NaN ? "nan" : "stale")});
       break;
     case Action::Kind::Walk: {
       auto* left = dynamic_cast<control::FrameTask*>(controller_->find(a.walk.left_foot));
@@ -235,7 +252,8 @@ void Run::apply(const Action& a, double t) {
       if (!left || !right || !com)
         throw config::ConfigError(scenario_.path + ":" + std::to_string(a.line) +
                                   ": walk: needs frame tasks '" + a.walk.left_foot + "', '" +
-                                  a.walk.right_foot + "' and a com task '" + a.walk.com + "' in the stack");
+                                  a.walk.right_foot + "' and a com task '" + a.walk.com +
+                                  "' in the stack");
       walk_ = std::make_unique<WalkPattern>(a.walk, t, *left, *right, *com);
       break;
     }
@@ -274,8 +292,10 @@ SimResult Run::run() {
     for (const ActiveFault& f : faults_) {
       if (t >= f.until) continue;
       const bool nan = f.spec.kind == FaultSpec::Kind::NaN;
-      if (f.spec.input == FaultSpec::Input::State) (nan ? state_nan : state_stale) = true;
-      else (nan ? prox_nan : prox_stale) = true;
+      if (f.spec.input == FaultSpec::Input::State)
+        (nan ? state_nan : state_stale) = true;
+      else
+        (nan ? prox_nan : prox_stale) = true;
     }
 
     // The robot's state: a new sequence number each cycle, unless the fault freezes it.
@@ -294,15 +314,20 @@ SimResult Run::run() {
     proximity_us_.push_back(std::chrono::duration<double, std::micro>(Clock::now() - p0).count());
     const control::ProximityInput fresh = buffers_[slot]->fill(*frames_[slot], seq_, 0);
     if (!prox_stale) frame_seq_[slot] = seq_;
-    const std::size_t lagged = (seq_ + frames_.size() - static_cast<std::size_t>(options_.proximity_lag)) % frames_.size();
+    const std::size_t lagged =
+        (seq_ + frames_.size() - static_cast<std::size_t>(options_.proximity_lag)) % frames_.size();
     control::ProximityInput input;
     if (prox_stale) {
       // A frozen frame: the last one computed before the fault, as a stuck proximity server.
-      input = buffers_[lagged]->fill(*frames_[lagged], std::max<std::uint64_t>(seq_, 1 + settings_.staleness_states) - settings_.staleness_states, 0);
+      input = buffers_[lagged]->fill(*frames_[lagged],
+                                     std::max<std::uint64_t>(seq_, 1 + settings_.staleness_states) -
+                                         settings_.staleness_states,
+                                     0);
     } else if (seq_ <= static_cast<std::uint64_t>(options_.proximity_lag)) {
       input = buffers_[slot]->fill(*frames_[slot], seq_, 0);  // the first frames: no older one
     } else {
-      input = buffers_[lagged]->fill(*frames_[lagged], seq_ - static_cast<std::uint64_t>(options_.proximity_lag), 0);
+      input = buffers_[lagged]->fill(*frames_[lagged],
+                                     seq_ - static_cast<std::uint64_t>(options_.proximity_lag), 0);
     }
     if (prox_nan && input.count > 0) {
       auto& s = faulty_->samples();
@@ -318,18 +343,24 @@ SimResult Run::run() {
     const control::StepReport& rep = controller_->report();
     solver_us_.push_back(rep.solver_time_us);
     if (before != rep.safety)
-      result_.safety.push_back({t, std::string(control::safetyStateName(rep.safety)) +
-                                       (rep.fault != control::Fault::None ? std::string(" (") + control::faultName(rep.fault) + ")" : "")});
+      result_.safety.push_back(
+          {t, std::string(control::safetyStateName(rep.safety)) +
+                  (rep.fault != control::Fault::None
+                       ? std::string(" (") + control::faultName(rep.fault) + ")"
+                       : "")});
     if (!command.allFinite()) result_.nan_seen = true;
     const double dq_step = (command - last_command_).lpNorm<Eigen::Infinity>();
     if (dq_step > result_.max_dq_step) {
       result_.max_dq_step = dq_step;
       result_.max_dq_step_t = t;
     }
-    result_.max_priority_violation = std::max(result_.max_priority_violation, rep.priority_violation);
+    result_.max_priority_violation =
+        std::max(result_.max_priority_violation, rep.priority_violation);
     if (rep.stack_changed)
-      result_.transitions.push_back({t, !pending_events_.empty() ? pending_events_
-                                        : rep.rows_changed ? "constraint row" : "resume",
+      result_.transitions.push_back({t,
+                                     !pending_events_.empty() ? pending_events_
+                                     : rep.rows_changed       ? "constraint row"
+                                                              : "resume",
                                      rep.dq_jump, rep.plain_jump});
     pending_events_.clear();
     record(t, fresh);
@@ -365,7 +396,8 @@ void Run::record(double t, const control::ProximityInput& fresh) {
     if (!p.engaged && s.distance < s.activation) {
       p.engaged = true;
       crossing_time_[s.pair] = t;
-      if (prev != previous_distance_.end()) p.crossing_speed = std::max(0.0, (prev->second - s.distance) / result_.dt);
+      if (prev != previous_distance_.end())
+        p.crossing_speed = std::max(0.0, (prev->second - s.distance) / result_.dt);
       p.crossing_gradient = s.gradientVector(nv).lpNorm<1>();
     }
     if (p.engaged) {
@@ -386,8 +418,10 @@ void Run::record(double t, const control::ProximityInput& fresh) {
     const control::Task& task = controller_->task(i);
     auto it = task_stats_.find(task.name());
     if (it == task_stats_.end()) {
-      it = task_stats_.emplace(task.name(), SimResult::TaskStats{task.name(), controller_->taskLevel(i),
-                                                                 task.errorNorm(), task.errorNorm()}).first;
+      it = task_stats_
+               .emplace(task.name(), SimResult::TaskStats{task.name(), controller_->taskLevel(i),
+                                                          task.errorNorm(), task.errorNorm()})
+               .first;
       task_order_.push_back(task.name());
     }
     it->second.final_error = task.errorNorm();
@@ -400,15 +434,19 @@ void Run::record(double t, const control::ProximityInput& fresh) {
     if (!foot) continue;
     const double err = (foot->position() - foot->targetPosition()).norm();
     const bool swing = walk_ && walk_->swinging(t) == (std::string(name) == "right_foot" ? 0 : 1);
-    if (swing) result_.swing_foot_error = std::max(result_.swing_foot_error, err);
-    else if (t > 0) result_.support_foot_error = std::max(result_.support_foot_error, err);
+    if (swing)
+      result_.swing_foot_error = std::max(result_.swing_foot_error, err);
+    else if (t > 0)
+      result_.support_foot_error = std::max(result_.support_foot_error, err);
   }
-  series_.add(t, *controller_, fresh, scenario_.watch, system_, *this->frames_[seq_ % frames_.size()],
-              min_d, controller_->command().norm(), controller_->report());
+  series_.add(t, *controller_, fresh, scenario_.watch, system_,
+              *this->frames_[seq_ % frames_.size()], min_d, controller_->command().norm(),
+              controller_->report());
 }
 
 void Run::finish() {
-  for (const std::string& name : task_order_) result_.tasks.push_back(task_stats_[name]);
+  for (const std::string& name : task_order_)
+    result_.tasks.push_back(task_stats_[name]);
   for (auto& [key, p] : pair_stats_)
     if (p.min_distance < 0.1) result_.pairs.push_back(p);
   result_.saturations = controller_->saturations();
@@ -436,7 +474,8 @@ void Run::finish() {
       }
       case SuccessClause::Kind::Reached: {
         holds = false;
-        for (const auto& [name, at] : result_.steps_reached) holds = holds || name == c.name;
+        for (const auto& [name, at] : result_.steps_reached)
+          holds = holds || name == c.name;
         line = "reached " + c.name + ": " + (holds ? "yes" : "no");
         break;
       }

@@ -13,29 +13,38 @@ std::string summaryJson(const SimResult& r, bool with_timing) {
   out["success"] = r.success;
   out["success_report"] = r.success_report;
   out["collisions"] = r.collisions;
-  out["min_distance"] = {{"value", r.min_distance.value}, {"a", r.min_distance.a},
-                         {"b", r.min_distance.b}, {"t", r.min_distance.t}};
+  out["min_distance"] = {{"value", r.min_distance.value},
+                         {"a", r.min_distance.a},
+                         {"b", r.min_distance.b},
+                         {"t", r.min_distance.t}};
   json pairs = json::array();
   for (const auto& p : r.pairs)
-    pairs.push_back({{"a", p.a}, {"b", p.b}, {"min_distance", p.min_distance},
-                     {"activation", p.activation}, {"engaged", p.engaged},
-                     {"crossing_speed", p.crossing_speed}, {"crossing_gradient_l1", p.crossing_gradient},
+    pairs.push_back({{"a", p.a},
+                     {"b", p.b},
+                     {"min_distance", p.min_distance},
+                     {"activation", p.activation},
+                     {"engaged", p.engaged},
+                     {"crossing_speed", p.crossing_speed},
+                     {"crossing_gradient_l1", p.crossing_gradient},
                      {"min_after_crossing", p.engaged ? json(p.min_after_crossing) : json(nullptr)},
                      {"return_time", p.return_time >= 0 ? json(p.return_time) : json(nullptr)},
                      {"final_distance", p.final_distance}});
   out["pairs"] = pairs;
   json tasks = json::array();
   for (const auto& t : r.tasks)
-    tasks.push_back({{"name", t.name}, {"level", t.level}, {"initial_error", t.initial_error},
+    tasks.push_back({{"name", t.name},
+                     {"level", t.level},
+                     {"initial_error", t.initial_error},
                      {"final_error", t.final_error}});
   out["tasks"] = tasks;
   json reached = json::array();
-  for (const auto& [name, t] : r.steps_reached) reached.push_back({{"name", name}, {"t", t}});
+  for (const auto& [name, t] : r.steps_reached)
+    reached.push_back({{"name", name}, {"t", t}});
   out["steps_reached"] = reached;
   json transitions = json::array();
   for (const auto& t : r.transitions)
-    transitions.push_back({{"t", t.t}, {"event", t.event}, {"dq_jump", t.dq_jump},
-                           {"plain_jump", t.plain_jump}});
+    transitions.push_back(
+        {{"t", t.t}, {"event", t.event}, {"dq_jump", t.dq_jump}, {"plain_jump", t.plain_jump}});
   out["transitions"] = transitions;
   out["saturations"] = r.saturations;
   out["limited_steps"] = r.limited_steps;
@@ -44,7 +53,8 @@ std::string summaryJson(const SimResult& r, bool with_timing) {
   out["max_priority_violation"] = r.max_priority_violation;
   out["stop_ramp"] = r.stop_ramp;
   json safety = json::array();
-  for (const auto& s : r.safety) safety.push_back({{"t", s.t}, {"what", s.what}});
+  for (const auto& s : r.safety)
+    safety.push_back({{"t", s.t}, {"what", s.what}});
   out["safety"] = safety;
   out["collision_overflow"] = r.collision_overflow;
   out["base_advance"] = r.base_advance;

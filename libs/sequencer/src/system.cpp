@@ -28,7 +28,8 @@ SampleBuffer::SampleBuffer(const PairLayout& layout)
     : layout_(layout), samples_(static_cast<std::size_t>(layout.capacity())) {}
 
 control::ProximityInput SampleBuffer::fill(const proximity::ProximityData& data,
-                                           std::uint64_t state_seq, std::int64_t stamp_ns) noexcept {
+                                           std::uint64_t state_seq,
+                                           std::int64_t stamp_ns) noexcept {
   int n = 0;
   const auto add = [&](control::PairKey key, const proximity::PairResult& r) {
     control::DistanceSample& s = samples_[static_cast<std::size_t>(n++)];
@@ -103,7 +104,8 @@ std::pair<std::string, std::string> System::pairNames(control::PairKey key) cons
   const int rest = static_cast<int>(key) - layout.self_pairs;
   const int slot = rest / layout.bodies, body = rest % layout.bodies;
   const proximity::Obstacle* o = setup.obstacles->slot(slot);
-  return {bodies[static_cast<std::size_t>(body)].link, o ? o->name : "obstacle" + std::to_string(slot)};
+  return {bodies[static_cast<std::size_t>(body)].link,
+          o ? o->name : "obstacle" + std::to_string(slot)};
 }
 
 std::string System::pairName(control::PairKey key) const {

@@ -17,15 +17,19 @@ Eigen::Vector3d targetPoint(const TargetSpec& t, const Eigen::Vector3d& current,
                             const TaskBuildContext& c) {
   switch (t.kind) {
     case TargetSpec::Kind::Current:
-    case TargetSpec::Kind::Reference: return current;
-    case TargetSpec::Kind::Offset: return current + t.position;
-    case TargetSpec::Kind::Absolute: return t.position;
+    case TargetSpec::Kind::Reference:
+      return current;
+    case TargetSpec::Kind::Offset:
+      return current + t.position;
+    case TargetSpec::Kind::Absolute:
+      return t.position;
     case TargetSpec::Kind::Frame:
       return c.kinematics->link_position[static_cast<std::size_t>(t.link)] + t.position;
     case TargetSpec::Kind::Obstacle: {
       const auto& set = *c.system->setup.obstacles;
       const int slot = set.find(t.name);
-      if (slot < 0) throw std::invalid_argument("target: no obstacle '" + t.name + "' in the scene");
+      if (slot < 0)
+        throw std::invalid_argument("target: no obstacle '" + t.name + "' in the scene");
       const proximity::Obstacle& o = *set.slot(slot);
       Eigen::Isometry3d pose = o.pose;
       if (o.link >= 0) {
@@ -71,8 +75,10 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
     Eigen::Matrix3d R = task->rotation();
     if (s.reference_link >= 0) {
       // Current pose in the reference link's frame.
-      const Eigen::Matrix3d& Rr = c.kinematics->link_rotation[static_cast<std::size_t>(s.reference_link)];
-      const Eigen::Vector3d& pr = c.kinematics->link_position[static_cast<std::size_t>(s.reference_link)];
+      const Eigen::Matrix3d& Rr =
+          c.kinematics->link_rotation[static_cast<std::size_t>(s.reference_link)];
+      const Eigen::Vector3d& pr =
+          c.kinematics->link_position[static_cast<std::size_t>(s.reference_link)];
       p = Rr.transpose() * (p - pr);
       R = Rr.transpose() * R;
     }
@@ -118,8 +124,8 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
     std::vector<char> use(static_cast<std::size_t>(layout.capacity()), 0);
     for (int k = 0; k < layout.capacity(); ++k) {
       const bool obstacle = layout.isObstacleKey(static_cast<control::PairKey>(k));
-      use[static_cast<std::size_t>(k)] =
-          s.pairs == "all" || (s.pairs == "self" && !obstacle) || (s.pairs == "obstacles" && obstacle);
+      use[static_cast<std::size_t>(k)] = s.pairs == "all" || (s.pairs == "self" && !obstacle) ||
+                                         (s.pairs == "obstacles" && obstacle);
     }
     task->setPairFilter(std::move(use));
     return task;
@@ -127,8 +133,9 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
   if (s.type == "distance") {
     const PairRef& p = *s.pair;
     const int pair = c.system->selfPair(p.body_a, p.body_b);
-    if (pair < 0) throw std::invalid_argument("distance task '" + s.name + "': pair " + p.label +
-                                              " is not checked");
+    if (pair < 0)
+      throw std::invalid_argument("distance task '" + s.name + "': pair " + p.label +
+                                  " is not checked");
     return std::make_unique<control::DistanceTask>(s.name, m.nv, c.system->layout.selfKey(pair),
                                                    s.distance_target, gain);
   }

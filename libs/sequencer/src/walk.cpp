@@ -6,8 +6,12 @@ namespace clearance::sequencer {
 namespace {
 
 /// Minimum-jerk profile h(s) = 10s³ − 15s⁴ + 6s⁵ and its derivative, s in [0, 1].
-double minJerk(double s) { return s * s * s * (10 - 15 * s + 6 * s * s); }
-double minJerkRate(double s) { return 30 * s * s * (1 - s) * (1 - s); }
+double minJerk(double s) {
+  return s * s * s * (10 - 15 * s + 6 * s * s);
+}
+double minJerkRate(double s) {
+  return 30 * s * s * (1 - s) * (1 - s);
+}
 
 }  // namespace
 

@@ -96,7 +96,8 @@ TEST(PairSet, AutomaticIsDeterministicAndDropsNeverClosePairs) {
 
 TEST(ProximityCycle, BroadPhaseBoundsAreLowerBoundsAndObstaclesMove) {
   REQUIRE_JVRC();
-  auto setup = proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(jvrcPaperConfig()));
+  auto setup =
+      proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(jvrcPaperConfig()));
   const auto& m = setup.robot.model;
   const auto& pm = *setup.proximity;
   // The same pairs with no culling give the exact distances.
@@ -237,8 +238,8 @@ TEST(DeploymentConfig, PathsResolveFromTheFileAndSharedVariable) {
   unsetenv("CLEARANCE_SHARED");
   EXPECT_THROW(proximity::resolveConfigPath("${CLEARANCE_NO_SUCH_VARIABLE_X}/a", "/"), ConfigError);
   // The shipped deployments load (the default humanoid needs nothing outside the repository).
-  EXPECT_NO_THROW(
-      clearance::config::loadDeploymentConfig(testing::sourceDir() + "/config/deployments/humanoid.yaml"));
+  EXPECT_NO_THROW(clearance::config::loadDeploymentConfig(testing::sourceDir() +
+                                                          "/config/deployments/humanoid.yaml"));
 }
 
 }  // namespace

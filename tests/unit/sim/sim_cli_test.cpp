@@ -44,7 +44,8 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::string& path)
   std::getline(in, line);
   std::vector<std::string> header;
   std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) header.push_back(cell);
+  for (std::string cell; std::getline(hs, cell, ',');)
+    header.push_back(cell);
   std::vector<std::map<std::string, std::string>> rows;
   while (std::getline(in, line)) {
     std::stringstream ls(line);
@@ -96,8 +97,10 @@ TEST(SimCli, DistanceHeadGripperOnTheHumanoidDecaysExponentiallyWithoutCollision
   EXPECT_LE(slope, -0.45 * lambda);
   EXPECT_GE(r * r, 0.99);
   // At every push the transition keeps q̇ continuous where the plain law jumps.
-  for (const auto& t : j["transitions"]) EXPECT_LE(t["dq_jump"].get<double>(), kMaxAcceleration * kDt);
-  for (const char* f : {"summary.json", "timeseries.csv", "distances.svg", "gradients.svg", "errors.svg"})
+  for (const auto& t : j["transitions"])
+    EXPECT_LE(t["dq_jump"].get<double>(), kMaxAcceleration * kDt);
+  for (const char* f :
+       {"summary.json", "timeseries.csv", "distances.svg", "gradients.svg", "errors.svg"})
     EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << f;
 }
 
@@ -144,12 +147,14 @@ TEST(SimCli, FaultsRampTheCommandToZeroAndMotionResumes) {
   // The ramps and the resumptions change q̇ by no more than q̈_max·dt per step: every transition
   // (each resumption is one) starts exactly where the command was. (The whole-run bound is not
   // asserted: a joint-limit row entering its damped range still gives one 0.14 rad/s step.)
-  for (const auto& t : j["transitions"]) EXPECT_LE(t["dq_jump"].get<double>(), kMaxAcceleration * kDt);
+  for (const auto& t : j["transitions"])
+    EXPECT_LE(t["dq_jump"].get<double>(), kMaxAcceleration * kDt);
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   const double ramp = j["stop_ramp"].get<double>();
   // Each fault: "stopping" then "holding" within the ramp, then "running" again.
   std::vector<std::pair<double, std::string>> events;
-  for (const auto& e : j["safety"]) events.emplace_back(e["t"].get<double>(), e["what"].get<std::string>());
+  for (const auto& e : j["safety"])
+    events.emplace_back(e["t"].get<double>(), e["what"].get<std::string>());
   int stops = 0, resumes = 0;
   for (std::size_t i = 0; i < events.size(); ++i) {
     if (events[i].second.rfind("stopping", 0) == 0) {
@@ -209,20 +214,23 @@ TEST_P(ScenarioOnRobot, SucceedsWithoutCollisionAndTheAvoidanceIsWhatPreventsOne
     EXPECT_GT(control.summary["collisions"].get<int>(), 0) << "without avoidance nothing collides";
   }
   std::cout << "[ " << c.scenario << " / " << robot << " ] max_dq_step " << j["max_dq_step"]
-            << ", saturations " << j["saturations"] << ", min distance " << j["min_distance"]["value"]
-            << ", solver median " << j["solver_time_us"]["median"] << " us\n";
+            << ", saturations " << j["saturations"] << ", min distance "
+            << j["min_distance"]["value"] << ", solver median " << j["solver_time_us"]["median"]
+            << " us\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Scenarios, ScenarioOnRobot,
     ::testing::Combine(::testing::Values("humanoid", "jvrc1"),
-                       ::testing::Values(ScenarioCase{"distance_head_gripper", "head_gripper", false},
+                       ::testing::Values(ScenarioCase{"distance_head_gripper", "head_gripper",
+                                                      false},
                                          ScenarioCase{"ball_obstacle", "reach", true},
                                          ScenarioCase{"fault_resume", "reach", false},
                                          ScenarioCase{"arm_leg", "hand_to_leg", true},
                                          ScenarioCase{"walk", "com", false})),
     [](const auto& param_info) {
-      return std::get<0>(param_info.param) + "_" + std::string(std::get<1>(param_info.param).scenario);
+      return std::get<0>(param_info.param) + "_" +
+             std::string(std::get<1>(param_info.param).scenario);
     });
 
 /// Distances of the two watched pairs of two_contacts: at the push of the collision task
@@ -233,7 +241,8 @@ struct Contacts {
 
 Contacts twoContacts(const std::string& robot, const std::string& name, bool* collided) {
   const std::string out = testing::makeTempDir("sim-" + name + "-" + robot);
-  const Sim s = runSim("--config " + deployment(robot) + " --scenario " + scenario(name) + " --out " + out);
+  const Sim s =
+      runSim("--config " + deployment(robot) + " --scenario " + scenario(name) + " --out " + out);
   EXPECT_EQ(s.exit_code, 0) << s.output;
   *collided = s.summary["collisions"].get<int>() > 0;
   const auto rows = readCsv(out + "/timeseries.csv");
@@ -257,7 +266,8 @@ Contacts twoContacts(const std::string& robot, const std::string& name, bool* co
 // the elbow in along a direction the scalar task leaves free. (On the default humanoid the first
 // phase leaves the wrist pair 1 mm outside α, so only one contact forms: not asserted there.)
 TEST(SimCli, TwoContactsHoldWithOneRowPerPairAndNotWithTheScalarTask) {
-  if (!testing::sharedFile("models/jvrc1")) GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED";
+  if (!testing::sharedFile("models/jvrc1"))
+    GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED";
   const double alpha = 0.01;
   bool collided = false;
   const Contacts multi = twoContacts("jvrc1", "two_contacts", &collided);
@@ -283,7 +293,8 @@ TEST(SimCli, TwoContactsHoldWithOneRowPerPairAndNotWithTheScalarTask) {
 }
 
 TEST(SimCli, BallObstacleEngagesTheBall) {
-  const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + scenario("ball_obstacle"));
+  const Sim s =
+      runSim("--config " + deployment("humanoid") + " --scenario " + scenario("ball_obstacle"));
   bool engaged = false;
   for (const auto& p : s.summary["pairs"])
     engaged = engaged || (p["b"] == "ball" && p["engaged"].get<bool>());
@@ -307,8 +318,8 @@ TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
 /// every one of `expected`.
 void expectRefused(const std::string& args, const std::vector<std::string>& expected,
                    const std::string& config = deployment("humanoid")) {
-  const auto r =
-      testing::runCommand(testing::cliPath() + " sim --quiet --config " + config + " " + args, true);
+  const auto r = testing::runCommand(
+      testing::cliPath() + " sim --quiet --config " + config + " " + args, true);
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
   for (const std::string& e : expected)
     EXPECT_NE(r.output.find(e), std::string::npos) << args << ": no '" << e << "' in\n" << r.output;
@@ -323,8 +334,9 @@ TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
                 {"type.yaml:3", "reachh"});
   expectRefused(scenarioWith("role.yaml", "{name: a, type: position, frame: tail, level: 0}"),
                 {"role.yaml:3", "'tail'"});
-  expectRefused(scenarioWith("pair.yaml", "{name: a, type: distance, pair: [head, head], level: 0}"),
-                {"pair.yaml:3", "not checked"});
+  expectRefused(
+      scenarioWith("pair.yaml", "{name: a, type: distance, pair: [head, head], level: 0}"),
+      {"pair.yaml:3", "not checked"});
   expectRefused(scenarioWith("field.yaml", "{name: a, type: com, level: 0, gian: 2}"),
                 {"field.yaml:3", "gian"});
   expectRefused("--proximity-lag 3", {"staleness"});

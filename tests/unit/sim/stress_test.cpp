@@ -37,7 +37,8 @@ std::vector<Eigen::Vector3d> reachTargets(const sequencer::System& system, unsig
   std::vector<int> arm;  // q indices of the joints between the chest and the right gripper
   const int gripper = system.resolveFrame("right_gripper");
   const int chest = system.resolveFrame("chest");
-  for (int l = gripper; l > 0 && l != chest; l = m.joints[static_cast<std::size_t>(l)].parent_link) {
+  for (int l = gripper; l > 0 && l != chest;
+       l = m.joints[static_cast<std::size_t>(l)].parent_link) {
     const model::Joint& j = m.joints[static_cast<std::size_t>(l)];
     if (j.q_index >= 0 && j.type != model::JointType::Floating) arm.push_back(j.q_index);
   }
@@ -49,11 +50,13 @@ std::vector<Eigen::Vector3d> reachTargets(const sequencer::System& system, unsig
        ++attempt) {
     const Eigen::VectorXd random = model::randomConfiguration(m, static_cast<unsigned>(rng()));
     Eigen::VectorXd q = reference;
-    for (int i : arm) q[i] = random[i];
+    for (int i : arm)
+      q[i] = random[i];
     model::forwardKinematics(m, kin, q);
     proximity::computeProximity(*system.setup.proximity, m, kin, *system.setup.obstacles, data);
     bool clear = true;
-    for (const auto& p : data.self_pairs) clear = clear && p.distance > 0.0;
+    for (const auto& p : data.self_pairs)
+      clear = clear && p.distance > 0.0;
     for (int i = 0; i < data.obstacle_pair_count; ++i)
       clear = clear && data.obstacle_pairs[static_cast<std::size_t>(i)].distance > 0.0;
     if (clear) targets.push_back(kin.link_position[static_cast<std::size_t>(gripper)]);
@@ -120,7 +123,8 @@ StressRun run(const std::string& robot, const std::string& scenario_path, bool a
     if (t >= 0 && target < kTargets && std::stod(cell) < 0.01)
       reached[static_cast<std::size_t>(target)] = true;
   }
-  for (bool b : reached) s.reached += b ? 1 : 0;
+  for (bool b : reached)
+    s.reached += b ? 1 : 0;
   return s;
 }
 
@@ -146,8 +150,9 @@ TEST_P(Stress, DISABLED_TwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate
   std::cout << "[ stress / " << robot << " ] reach rate " << avoided.reached << "/" << kTargets
             << " with avoidance, " << free.reached << "/" << kTargets << " without ("
             << free.summary["collisions"] << " colliding steps); max_dq_step " << j["max_dq_step"]
-            << ", saturations " << j["saturations"] << ", min distance " << j["min_distance"]["value"]
-            << " (" << j["min_distance"]["a"] << " / " << j["min_distance"]["b"] << ")\n";
+            << ", saturations " << j["saturations"] << ", min distance "
+            << j["min_distance"]["value"] << " (" << j["min_distance"]["a"] << " / "
+            << j["min_distance"]["b"] << ")\n";
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   EXPECT_EQ(j["limited_steps"].get<int>(), 0);
   for (const auto& t : j["transitions"])

@@ -82,12 +82,12 @@ struct ProximityConfig {
 /// rate_hz, the one source of the control period dt = 1 / rate_hz.
 struct ControlConfig {
   double rate_hz = 200.0;
-  double lambda = 2.0;           ///< default task gain λ of ė* = −λe (1/s)
-  double mu = 10.0;              ///< transition decay μ of eq. 6-7 (1/s)
-  double kappa = 0.5;            ///< joint-limit gain κ of eq. 8 (1/s)
-  double collision_gain = 10.0;  ///< λ of the self-collision task (1/s)
-  int collision_rows = 5;        ///< N_c of the multi-dimensional task (eq. 18)
-  double damping = 1e-3;         ///< damping factor used below damping_threshold
+  double lambda = 2.0;              ///< default task gain λ of ė* = −λe (1/s)
+  double mu = 10.0;                 ///< transition decay μ of eq. 6-7 (1/s)
+  double kappa = 0.5;               ///< joint-limit gain κ of eq. 8 (1/s)
+  double collision_gain = 10.0;     ///< λ of the self-collision task (1/s)
+  int collision_rows = 5;           ///< N_c of the multi-dimensional task (eq. 18)
+  double damping = 1e-3;            ///< damping factor used below damping_threshold
   double damping_threshold = 1e-3;  ///< singular values below this are damped
   double max_acceleration = 20.0;   ///< q̈_max (rad/s²): the stop ramp's slope
   int staleness_states = 3;         ///< inputs older than this many states stop the robot

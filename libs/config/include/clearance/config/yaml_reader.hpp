@@ -37,8 +37,7 @@ class YamlReader {
   bool boolean(const YAML::Node& node, const std::string& key) const;
   /// A path, with ${VAR} and ~/ expanded, resolved from the file's folder.
   std::string pathValue(const YAML::Node& node, const std::string& key) const;
-  std::pair<std::string, std::string> pattern(const YAML::Node& node,
-                                              const std::string& key) const;
+  std::pair<std::string, std::string> pattern(const YAML::Node& node, const std::string& key) const;
   Eigen::Vector3d vector3(const YAML::Node& node, const std::string& key) const;
   /// A list of exactly `n` numbers (n < 0: any length).
   Eigen::VectorXd vector(const YAML::Node& node, const std::string& key, int n) const;

@@ -68,11 +68,11 @@ class ConstraintRows {
  private:
   static constexpr char kInactive = 0, kActive = 1;
   static constexpr std::uint32_t kNone = 0xffffffffu;
-  std::vector<char> state_;           ///< by key
+  std::vector<char> state_;                          ///< by key
   std::vector<double> since_, released_at_, dwell_;  ///< by key (s)
-  std::vector<int> row_of_;           ///< by key
-  std::vector<std::uint32_t> key_of_; ///< by row
-  std::vector<double> offset_;        ///< by row
+  std::vector<int> row_of_;                          ///< by key
+  std::vector<std::uint32_t> key_of_;                ///< by row
+  std::vector<double> offset_;                       ///< by row
   int overflow_ = 0;
   long long overflow_total_ = 0;
   Changes changes_;

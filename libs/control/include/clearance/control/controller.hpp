@@ -34,11 +34,11 @@ enum class SafetyState { Running, Stopping, Holding };
 const char* safetyStateName(SafetyState state);
 
 struct ControllerSettings {
-  double dt = 0.005;                  ///< s, 1 / rate_hz
-  double mu = 10.0;                   ///< transition decay (1/s)
-  double max_acceleration = 20.0;     ///< q̈_max (rad/s²)
-  int staleness_states = 3;           ///< inputs this many states old (or older) are stale
-  double stop_ramp = 0.1;             ///< s
+  double dt = 0.005;               ///< s, 1 / rate_hz
+  double mu = 10.0;                ///< transition decay (1/s)
+  double max_acceleration = 20.0;  ///< q̈_max (rad/s²)
+  int staleness_states = 3;        ///< inputs this many states old (or older) are stale
+  double stop_ramp = 0.1;          ///< s
   int max_levels = 8;
   int max_rows = 64;
   int max_tasks = 32;
@@ -54,17 +54,24 @@ struct StateInput {
 };
 
 /// Why the controller stopped (the first fault seen).
-enum class Fault { None, StateStale, StateInvalid, ProximityStale, ProximityInvalid, OutputInvalid };
+enum class Fault {
+  None,
+  StateStale,
+  StateInvalid,
+  ProximityStale,
+  ProximityInvalid,
+  OutputInvalid
+};
 const char* faultName(Fault fault);
 
 /// What one step did.
 struct StepReport {
-  bool stack_changed = false;     ///< a transition started this step
-  bool rows_changed = false;      ///< ...because a constraint row was assigned or released
-  double dq_jump = 0.0;           ///< ‖q̇ − q̇(τ⁻)‖∞ at this step's change
-  double plain_jump = 0.0;        ///< what eq. 4 alone would have jumped
+  bool stack_changed = false;       ///< a transition started this step
+  bool rows_changed = false;        ///< ...because a constraint row was assigned or released
+  double dq_jump = 0.0;             ///< ‖q̇ − q̇(τ⁻)‖∞ at this step's change
+  double plain_jump = 0.0;          ///< what eq. 4 alone would have jumped
   double priority_violation = 0.0;  ///< largest ‖J_i · joint-space blend term‖ over the levels
-  bool saturated = false;         ///< q̇ was scaled to the velocity limits
+  bool saturated = false;           ///< q̇ was scaled to the velocity limits
   double scale = 1.0;
   Fault fault = Fault::None;
   SafetyState safety = SafetyState::Running;

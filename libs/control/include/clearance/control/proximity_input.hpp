@@ -14,9 +14,9 @@ using PairKey = std::uint32_t;
 
 struct DistanceSample {
   PairKey pair = 0;
-  double distance = 0.0;     ///< signed δ (m); a lower bound when !exact
-  double activation = 0.0;   ///< α of eq. 14 (m)
-  bool exact = false;        ///< false: culled by the broad phase (far), gradient meaningless
+  double distance = 0.0;    ///< signed δ (m); a lower bound when !exact
+  double activation = 0.0;  ///< α of eq. 14 (m)
+  bool exact = false;       ///< false: culled by the broad phase (far), gradient meaningless
   const double* gradient = nullptr;  ///< ∂δ/∂q over v (nv values), owned by the frame
 
   Eigen::Map<const Eigen::VectorXd> gradientVector(int nv) const {

@@ -56,8 +56,8 @@ struct DampingSettings {
   double rank_tolerance = 1e-7;
 };
 
-/// Eq. 4-5: q̇_i = q̇_{i-1} + (J_i P_{i-1})⁺ (r_i − J_i q̇_{i-1}),  P_i = P_{i-1} − (J_i P_{i-1})⁺ J_i P_{i-1}.
-/// Each (J_i P_{i-1})⁺ comes from the eigen-decomposition of the m_i x m_i Gram matrix
+/// Eq. 4-5: q̇_i = q̇_{i-1} + (J_i P_{i-1})⁺ (r_i − J_i q̇_{i-1}),  P_i = P_{i-1} − (J_i P_{i-1})⁺ J_i
+/// P_{i-1}. Each (J_i P_{i-1})⁺ comes from the eigen-decomposition of the m_i x m_i Gram matrix
 /// (J_i P)(J_i P)ᵀ = U Σ² Uᵀ: (J_i P)⁺ = (J_i P)ᵀ U f(Σ) Uᵀ with f(σ) = 1/σ² (damped near zero).
 class ProjectionSolver final : public StackSolver {
  public:
@@ -71,11 +71,11 @@ class ProjectionSolver final : public StackSolver {
 
  private:
   DampingSettings damping_;
-  mutable Eigen::MatrixXd P_;  ///< nv x nv: P_{n-1} after solve(), P_n once requested
+  mutable Eigen::MatrixXd P_;     ///< nv x nv: P_{n-1} after solve(), P_n once requested
   mutable int pending_rows_ = 0;  ///< rows of the last level whose update P_ still lacks
-  Eigen::MatrixXd A_;   ///< max_rows x nv: J_i P_{i-1}
-  Eigen::MatrixXd B_;   ///< max_rows x nv: f(Σ) Uᵀ A
-  Eigen::MatrixXd C_;   ///< max_rows x nv: Uᵀ A
+  Eigen::MatrixXd A_;             ///< max_rows x nv: J_i P_{i-1}
+  Eigen::MatrixXd B_;             ///< max_rows x nv: f(Σ) Uᵀ A
+  Eigen::MatrixXd C_;             ///< max_rows x nv: Uᵀ A
   Eigen::VectorXd residual_, y_;
   /// The eigen-decomposition of an m x m Gram matrix, with every buffer it needs. Eigen's
   /// SelfAdjointEigenSolver::compute allocates a Householder workspace on each call; this runs

@@ -65,7 +65,8 @@ void integrate(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
 /// free-flyer takes SE(3)'s logarithm of T0⁻¹ T1 (a base-frame twist, Pinocchio's difference).
 /// Posture errors and the controller's first-order correction of old proximity frames use it.
 void difference(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                const Eigen::Ref<const Eigen::VectorXd>& q1, Eigen::Ref<Eigen::VectorXd> v) noexcept;
+                const Eigen::Ref<const Eigen::VectorXd>& q1,
+                Eigen::Ref<Eigen::VectorXd> v) noexcept;
 
 /// A uniformly random configuration within the joint limits (continuous joints in [-pi, pi], the
 /// free-flyer at a random pose in a 1 m cube with a random orientation), from `seed`.

@@ -12,8 +12,8 @@ using config::PairPattern;
 using config::PairsConfig;
 using config::ProximityConfig;
 using config::Radii;
-using config::RobotConfig;
 using config::resolveConfigPath;
+using config::RobotConfig;
 using config::sharedDataDirectory;
 
 }  // namespace clearance::proximity

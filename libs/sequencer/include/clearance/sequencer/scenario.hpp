@@ -35,21 +35,22 @@ struct TargetSpec {
   Kind kind = Kind::Current;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< absolute point, or offset (Frame too)
   std::optional<Eigen::Matrix3d> rotation;             ///< absolute rotation (rpy in the file)
-  std::string name;   ///< obstacle name (Obstacle) or frame link (Frame, resolved)
-  int link = -1;      ///< Frame
+  std::string name;  ///< obstacle name (Obstacle) or frame link (Frame, resolved)
+  int link = -1;     ///< Frame
 };
 
 /// A pair as a scenario names it: two bodies, or a body and an obstacle (by name).
 struct PairRef {
   int body_a = -1;
-  int body_b = -1;          ///< -1 for an obstacle
-  std::string obstacle;     ///< obstacle name when body_b < 0
-  std::string label;        ///< "head / right_gripper", for reports
+  int body_b = -1;       ///< -1 for an obstacle
+  std::string obstacle;  ///< obstacle name when body_b < 0
+  std::string label;     ///< "head / right_gripper", for reports
 };
 
 struct TaskSpec {
   std::string name;
-  std::string type;  ///< frame position orientation com posture gaze joint_limits collision distance
+  std::string
+      type;  ///< frame position orientation com posture gaze joint_limits collision distance
   int level = 0;
   std::optional<double> gain;
   int link = -1, reference_link = -1;
@@ -59,20 +60,20 @@ struct TaskSpec {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  ///< gaze
   std::vector<int> joints;                          ///< posture: v indices (empty: all)
   control::CollisionTask::Form form = control::CollisionTask::Form::Multi;
-  std::optional<int> rows;                 ///< collision N_c (default control.collision_rows)
-  std::string pairs = "all";               ///< collision: self | obstacles | all
+  std::optional<int> rows;    ///< collision N_c (default control.collision_rows)
+  std::string pairs = "all";  ///< collision: self | obstacles | all
   std::vector<std::pair<PairRef, double>> weights;  ///< collision, eq. 17 (scalar form)
-  std::optional<PairRef> pair;             ///< distance
-  double distance_target = 0.01;           ///< distance: α0
-  std::optional<double> margin;            ///< joint_limits
+  std::optional<PairRef> pair;                      ///< distance
+  double distance_target = 0.01;                    ///< distance: α0
+  std::optional<double> margin;                     ///< joint_limits
   int line = 0;
 };
 
 struct WalkSpec {
   int steps = 4;
-  double length = 0.15;    ///< m per step
-  double duration = 0.8;   ///< s per step
-  double height = 0.04;    ///< swing foot lift (m)
+  double length = 0.15;   ///< m per step
+  double duration = 0.8;  ///< s per step
+  double height = 0.04;   ///< swing foot lift (m)
   std::string left_foot = "left_foot", right_foot = "right_foot", com = "com";  ///< task names
 };
 
@@ -83,11 +84,21 @@ struct FaultSpec {
 };
 
 struct Action {
-  enum class Kind { Push, Remove, Update, MoveTarget, SetLevel, AddObstacle, MoveObstacle,
-                    RemoveObstacle, Fault, Walk };
+  enum class Kind {
+    Push,
+    Remove,
+    Update,
+    MoveTarget,
+    SetLevel,
+    AddObstacle,
+    MoveObstacle,
+    RemoveObstacle,
+    Fault,
+    Walk
+  };
   Kind kind = Kind::Push;
-  TaskSpec task;             ///< Push
-  std::string name;          ///< Remove, Update, MoveTarget, SetLevel, obstacles
+  TaskSpec task;     ///< Push
+  std::string name;  ///< Remove, Update, MoveTarget, SetLevel, obstacles
   std::optional<double> gain;
   std::optional<TargetSpec> target;  ///< Update, MoveTarget; MoveObstacle's position
   int level = 0;                     ///< SetLevel

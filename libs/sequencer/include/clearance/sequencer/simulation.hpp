@@ -16,12 +16,12 @@ namespace clearance::sequencer {
 
 struct SimOptions {
   std::string deployment;
-  std::string scenario;        ///< overrides the deployment's scenario:
-  std::string out_dir;         ///< empty: no files
-  bool no_avoidance = false;   ///< drop the collision tasks (the control run)
-  int proximity_lag = 0;       ///< frames N steps old, as in the distributed run
-  std::string transition;      ///< empty: the deployment's; "plain" for the comparison run
-  std::string volumes;         ///< empty: the deployment's; stpbv | hull
+  std::string scenario;       ///< overrides the deployment's scenario:
+  std::string out_dir;        ///< empty: no files
+  bool no_avoidance = false;  ///< drop the collision tasks (the control run)
+  int proximity_lag = 0;      ///< frames N steps old, as in the distributed run
+  std::string transition;     ///< empty: the deployment's; "plain" for the comparison run
+  std::string volumes;        ///< empty: the deployment's; stpbv | hull
   std::vector<std::pair<std::string, double>> events;  ///< NAME@T
   std::ostream* progress = nullptr;
 };
@@ -41,10 +41,10 @@ struct SimResult {
     std::string a, b;
     double min_distance = 1e9, activation = 0.0;
     bool engaged = false;
-    double crossing_speed = 0.0;    ///< −δ̇ when it first went below α (m/s)
-    double crossing_gradient = 0.0; ///< ‖∇δ‖₁ then
+    double crossing_speed = 0.0;     ///< −δ̇ when it first went below α (m/s)
+    double crossing_gradient = 0.0;  ///< ‖∇δ‖₁ then
     double min_after_crossing = 1e9;
-    double return_time = -1.0;      ///< s from the crossing until back within 1 mm of α; -1 never
+    double return_time = -1.0;  ///< s from the crossing until back within 1 mm of α; -1 never
     double final_distance = 0.0;
   };
   std::vector<PairStats> pairs;

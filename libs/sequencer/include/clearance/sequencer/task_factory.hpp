@@ -13,7 +13,7 @@ struct TaskBuildContext {
   const System* system = nullptr;
   const model::Data* kinematics = nullptr;  ///< forward kinematics at q
   const Eigen::VectorXd* q = nullptr;
-  Eigen::VectorXd reference;                ///< the deployment's reference posture
+  Eigen::VectorXd reference;  ///< the deployment's reference posture
 };
 
 std::unique_ptr<control::Task> buildTask(const TaskSpec& spec, const TaskBuildContext& context);
