@@ -47,8 +47,6 @@ ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping
       A_(max_rows, nv),
       B_(max_rows, nv),
       C_(max_rows, nv),
-      f_(Eigen::VectorXd::Zero(max_rows)),
-      z_(Eigen::VectorXd::Zero(max_rows)),
       residual_(max_rows),
       y_(max_rows) {
   gram_.resize(static_cast<std::size_t>(max_rows) + 1);
@@ -59,21 +57,6 @@ ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping
   }
 }
 
-namespace {
-
-/// The column of a row that is a unit vector e_c (a posture or joint task's row), or -1.
-int unitColumn(const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& row) {
-  int column = -1;
-  for (Eigen::Index c = 0; c < row.size(); ++c) {
-    if (row[c] == 0.0) continue;
-    if (row[c] != 1.0 || column >= 0) return -1;
-    column = static_cast<int>(c);
-  }
-  return column;
-}
-
-}  // namespace
-
 void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
                              SolveReport& report) noexcept {
   qdot.setZero();
@@ -83,20 +66,13 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
   for (int i = 0; i < stack.count; ++i) {
     const LevelStack::Level& level = stack.levels[static_cast<std::size_t>(i)];
     const int m = level.rows;
-    const bool last = i + 1 == stack.count;
     report.min_singular[static_cast<std::size_t>(i)] = 0.0;
     report.damped[static_cast<std::size_t>(i)] = false;
     report.rank[static_cast<std::size_t>(i)] = 0;
     if (m == 0) continue;
     auto A = A_.topRows(m);
-    // A = J P. A level of unit rows e_cᵀ (posture) selects rows of P, with no product.
-    bool all_unit = true;
-    for (int r = 0; r < m && all_unit; ++r) all_unit = unitColumn(level.J.row(r)) >= 0;
-    if (all_unit) {
-      for (int r = 0; r < m; ++r) A.row(r) = P_.row(unitColumn(level.J.row(r)));
-    } else {
-      A.noalias() = level.J.topRows(m) * P_;
-    }
+    auto B = B_.topRows(m);
+    A.noalias() = level.J.topRows(m) * P_;
     auto res = residual_.head(m);
     res = level.r.head(m);
     res.noalias() -= level.J.topRows(m) * qdot;
@@ -110,54 +86,45 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     const double largest = std::max(s2[m - 1], 0.0);
     const double zero = damping_.rank_tolerance * damping_.rank_tolerance * std::max(largest, 1.0);
     double min_sigma = 0.0;
-    auto f = f_.head(m);
+    // C = Uᵀ A (its rows are σ_k times the right singular vectors), B = f(Σ) C.
+    auto C = C_.topRows(m);
+    C.noalias() = U.transpose() * A;
+    B = C;
     auto y = y_.head(m);
     y.noalias() = U.transpose() * res;
     int rank = 0;
     for (int k = 0; k < m; ++k) {
       const double sigma2 = std::max(s2[k], 0.0);
-      f[k] = 0.0;
+      double f = 0.0;
       if (sigma2 > zero) {
         const double sigma = std::sqrt(sigma2);
         ++rank;
         if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
         if (sigma >= t) {
-          f[k] = 1.0 / sigma2;
+          f = 1.0 / sigma2;
         } else {
           const double eps2 = damping_.damping * damping_.damping * (1.0 - sigma2 / (t * t));
-          f[k] = 1.0 / (sigma2 + eps2);
+          f = 1.0 / (sigma2 + eps2);
           report.damped[static_cast<std::size_t>(i)] = true;
         }
       }
+      B.row(k) *= f;
+      y[k] *= f;
     }
-    y.array() *= f.array();
     report.min_singular[static_cast<std::size_t>(i)] = min_sigma;
     report.rank[static_cast<std::size_t>(i)] = rank;
-    // q̇ += Aᵀ U f Uᵀ res (eq. 4), as Aᵀ (U y): m·nv instead of m²·nv.
-    auto z = z_.head(m);
-    z.noalias() = U * y;
-    qdot.noalias() += A.transpose() * z;
-    // P −= Aᵀ U f Uᵀ A (eq. 5) = Cᵀ f C with C = Uᵀ A; the last level's only on request.
-    if (last) {
+    // q̇ += Aᵀ U f Uᵀ res (eq. 4);  P −= Aᵀ U f Uᵀ A (eq. 5), the last level's on request.
+    qdot.noalias() += C.transpose() * y;
+    if (i + 1 < stack.count)
+      P_.noalias() -= C.transpose() * B;
+    else
       pending_rows_ = m;
-    } else {
-      updateProjector(m);
-    }
   }
-}
-
-void ProjectionSolver::updateProjector(int m) const {
-  auto C = C_.topRows(m);
-  auto B = B_.topRows(m);
-  const Eigen::MatrixXd& U = eigen_[static_cast<std::size_t>(m)].vectors;
-  C.noalias() = U.transpose() * A_.topRows(m);
-  B.noalias() = f_.head(m).asDiagonal() * C;
-  P_.noalias() -= C.transpose() * B;
 }
 
 const Eigen::MatrixXd& ProjectionSolver::nullSpaceProjector() const {
   if (pending_rows_ > 0) {
-    updateProjector(pending_rows_);
+    P_.noalias() -= C_.topRows(pending_rows_).transpose() * B_.topRows(pending_rows_);
     pending_rows_ = 0;
   }
   return P_;

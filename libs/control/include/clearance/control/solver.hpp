@@ -71,16 +71,12 @@ class ProjectionSolver final : public StackSolver {
 
  private:
   DampingSettings damping_;
-  /// P −= Cᵀ f C for the level of m rows whose A_, f_ and eigenvectors are current.
-  void updateProjector(int m) const;
-
-  mutable Eigen::MatrixXd P_;  ///< nv x nv: P_{n-1} after solve(), P_n once requested
-  Eigen::MatrixXd A_;          ///< max_rows x nv: J_i P_{i-1}
-  mutable Eigen::MatrixXd B_;  ///< max_rows x nv: f(Σ) Uᵀ A
-  mutable Eigen::MatrixXd C_;  ///< max_rows x nv: Uᵀ A
-  Eigen::VectorXd f_, z_;      ///< max_rows: f(σ) per singular value; U f Uᵀ res
-  Eigen::VectorXd residual_, y_;
+  mutable Eigen::MatrixXd P_;     ///< nv x nv: P_{n-1} after solve(), P_n once requested
   mutable int pending_rows_ = 0;  ///< rows of the last level whose update P_ still lacks
+  Eigen::MatrixXd A_;             ///< max_rows x nv: J_i P_{i-1}
+  Eigen::MatrixXd B_;             ///< max_rows x nv: f(Σ) Uᵀ A
+  Eigen::MatrixXd C_;             ///< max_rows x nv: Uᵀ A
+  Eigen::VectorXd residual_, y_;
   /// The eigen-decomposition of an m x m Gram matrix, with every buffer it needs. Eigen's
   /// SelfAdjointEigenSolver::compute allocates a Householder workspace on each call; this runs
   /// its two stages (tridiagonalisation, implicit QL on the tridiagonal) with a kept workspace.
