@@ -64,6 +64,9 @@ proximity:
       - [right_leg, left_leg]
     activation:           # distance_head_gripper drives this pair to 1 cm (eq. 19): its own
       - {pair: [NECK_P_S, R_WRIST_Y_S], distance: 0.005}   # collision activation sits below that
+      - {pair: [NECK_P_S, R_UINDEX_S], distance: 0.005}    # and so do the fingers beside the wrist,
+      - {pair: [NECK_P_S, R_UTHUMB_S], distance: 0.005}    # which otherwise hold the hand 1 cm off
+      - {pair: [NECK_P_S, R_ULITTLE_S], distance: 0.005}   # the neck and block the distance task
   obstacles:
     - name: ball                  # the paper's known obstacle: a 25 cm ball
       shape: sphere

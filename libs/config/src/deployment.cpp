@@ -48,7 +48,8 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
   in.onlyKeys(node, "control",
               {"rate_hz", "lambda", "mu", "kappa", "collision_rows", "damping", "damping_threshold",
                "max_acceleration", "staleness_states", "stop_ramp", "max_levels", "max_rows",
-               "velocity_limit_scale", "joint_limit_margin", "collision_gain", "transition"});
+               "velocity_limit_scale", "joint_limit_margin", "collision_gain", "transition",
+               "trust_radius", "goal_damping"});
   const auto positive = [&](const char* key, double& value, const char* unit) {
     if (const auto n = node[key]) value = in.positive(n, std::string("control.") + key, unit);
   };
@@ -61,6 +62,9 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
   positive("velocity_limit_scale", out.velocity_limit_scale, "fraction of the URDF limits");
   positive("damping", out.damping, "damping factor");
   positive("damping_threshold", out.damping_threshold, "singular value");
+  positive("trust_radius", out.trust_radius, "rad/s");
+  if (const auto n = node["goal_damping"])
+    out.goal_damping = in.nonNegative(n, "control.goal_damping");
   if (const auto n = node["kappa"]) out.kappa = in.nonNegative(n, "control.kappa");
   if (const auto n = node["joint_limit_margin"]) {
     out.joint_limit_margin = in.nonNegative(n, "control.joint_limit_margin");

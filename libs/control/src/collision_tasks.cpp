@@ -9,6 +9,7 @@
 // a braking relaxation).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "clearance/control/tasks.hpp"
 
@@ -26,6 +27,24 @@ double taskVelocity(const TaskContext& c, const Eigen::Ref<const Eigen::VectorXd
   return c.previous_command ? j.dot(*c.previous_command) : 0.0;
 }
 
+/// Safety over smoothness: a row whose reference still carries an approach (regulation +
+/// offset < 0 along ∇δ: the pair closes at v) brakes at least hard enough to stop it within the
+/// bound the controller promises below α: v·dt + v²/(2 q̈_max ‖∇δ‖₁) + kPenetrationSlack (a
+/// cycle's travel, the hardest stop the joints allow, and a slack); past that floor, the approach
+/// stops in one cycle.
+/// brakingRate's smoother, projected rate applies while it stops the pair in time; alone, it let
+/// JVRC-1's wrist fall 2.3 mm below α when the pull re-engaged it. `g1` is ‖∇δ‖₁ of the row.
+constexpr double kPenetrationSlack = 1e-3;  // m
+double safeBrakingRate(double rate, double regulation, double offset, double distance,
+                       double activation, double g1, double max_acceleration, double dt) {
+  const double v = -(regulation + offset);
+  if (v <= 0 || !(g1 > 0)) return rate;
+  const double floor =
+      activation - (v * dt + v * v / (2.0 * max_acceleration * g1) + kPenetrationSlack);
+  const double room = distance - floor;
+  return std::max(rate, room > v * dt ? v * v / (2.0 * room) : v / dt);
+}
+
 }  // namespace
 
 CollisionTask::CollisionTask(std::string name, int nv, int pair_capacity, Settings settings)
@@ -34,6 +53,7 @@ CollisionTask::CollisionTask(std::string name, int nv, int pair_capacity, Settin
       nv_(nv),
       pairs_(settings_.form == Form::Scalar ? 0 : settings_.rows, pair_capacity),
       scalar_(1, 1),
+      scalar_direction_(Eigen::VectorXd::Zero(nv)),
       filter_(static_cast<std::size_t>(pair_capacity), 1) {
   candidates_.reserve(static_cast<std::size_t>(pair_capacity));
 }
@@ -52,7 +72,7 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     if (s.pair >= filter_.size() || !filter_[s.pair]) continue;
     const bool usable = s.exact && s.gradient != nullptr;
     if (!pairs_.update(s.pair, usable && s.distance < s.activation,
-                       !usable || s.distance > s.activation + 0.5 * settings_.release, c.time))
+                       s.distance > s.activation + 0.5 * settings_.release, c.time, !usable))
       continue;
     ++active_count_;
     if (s.distance < s.activation)
@@ -65,27 +85,46 @@ void CollisionTask::update(const TaskContext& c) noexcept {
   error_.setZero();
 
   if (settings_.form == Form::Scalar) {
-    // e' = √V, J' = ∇V / (2√V) = Σ w_i (δ_i − α_i') ∇δ_i / √V, reference −(λ/2)√V (eq. 14-17).
+    // e' = √V, J' = ∇V / (2√V) = Σ w_i (δ_i − α_i) ∇δ_i / √V, reference −(λ/2)√V (eq. 14-17),
+    // over the pairs below α. A pair enters V with weight δ − α = 0, so J' turns continuously as
+    // pairs come and go (a target past α, as the multi form's rows have, would give an entering
+    // pair a full share of J' at once: 1.1 rad/s steps were measured at the ball). While V = 0
+    // and the dwell holds the row, it keeps its last direction with a zero regulation.
     double V = 0.0;
     for (int i : candidates_) {
       const DistanceSample& s = c.samples[i];
-      const double d = s.distance - (s.activation + hold);
+      if (s.distance >= s.activation) continue;
+      const double d = s.distance - s.activation;
       V += weight(s.pair) * d * d;
     }
-    const bool on = !candidates_.empty() && V > 0;
-    if (!scalar_.update(0, on, !on, c.time)) return;
+    if (!scalar_.update(0, V > 0, V == 0, c.time)) return;
     const double root = std::sqrt(V);
-    for (int i : candidates_) {
-      const DistanceSample& s = c.samples[i];
-      jacobian_.row(0) += (weight(s.pair) * (s.distance - (s.activation + hold)) / root) *
-                          s.gradientVector(nv_).transpose();
+    if (root > 0) {
+      scalar_direction_.setZero();
+      for (int i : candidates_) {
+        const DistanceSample& s = c.samples[i];
+        if (s.distance >= s.activation) continue;
+        scalar_direction_ +=
+            (weight(s.pair) * (s.distance - s.activation) / root) * s.gradientVector(nv_);
+      }
     }
-    const auto J = jacobian_.row(0).transpose();
+    double closest = std::numeric_limits<double>::infinity(), its_activation = 0.0;
+    for (int i : candidates_) {
+      if (c.samples[i].distance < closest) {
+        closest = c.samples[i].distance;
+        its_activation = c.samples[i].activation;
+      }
+    }
+    jacobian_.row(0) = scalar_direction_.transpose();
     const double regulation = -half_gain * root;
-    scalar_.assign(0, taskVelocity(c, J), regulation);
+    scalar_.assign(0, taskVelocity(c, scalar_direction_), regulation);
     error_[0] = root;
-    reference_[0] = scalar_.reference(
-        0, regulation, ConstraintRows::brakingRate(J, settings_.max_acceleration), c.dt);
+    const double rate = safeBrakingRate(
+        ConstraintRows::brakingRate(scalar_direction_, settings_.max_acceleration,
+                                    c.level_singular),
+        -regulation, -scalar_.offset(0), closest, its_activation,  // ṡ = d√V/dt > 0 closes
+        scalar_direction_.lpNorm<1>(), settings_.max_acceleration, c.dt);
+    reference_[0] = scalar_.reference(0, regulation, rate, c.dt);
     return;
   }
 
@@ -106,13 +145,19 @@ void CollisionTask::update(const TaskContext& c) noexcept {
   for (int r = 0; r < pairs_.rows(); ++r) {
     if (!pairs_.used(r)) continue;
     const DistanceSample* s = findSample(c, pairs_.key(r));
-    if (!s) continue;
+    if (!s) {  // the pair left the frame (an obstacle removed): nothing to hold
+      pairs_.update(pairs_.key(r), false, true, c.time, true);
+      continue;
+    }
     const auto g = s->gradientVector(nv_);
     const double e = s->distance - (s->activation + hold);
     error_[r] = e;
     jacobian_.row(r) = g.transpose();
-    reference_[r] = pairs_.reference(
-        r, -half_gain * e, ConstraintRows::brakingRate(g, settings_.max_acceleration), c.dt);
+    const double rate = safeBrakingRate(
+        ConstraintRows::brakingRate(g, settings_.max_acceleration, c.level_singular),
+        -half_gain * e, pairs_.offset(r), s->distance, s->activation, g.lpNorm<1>(),
+        settings_.max_acceleration, c.dt);
+    reference_[r] = pairs_.reference(r, -half_gain * e, rate, c.dt);
   }
 }
 

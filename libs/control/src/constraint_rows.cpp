@@ -13,7 +13,8 @@ ConstraintRows::ConstraintRows(int rows, int keys)
       key_of_(static_cast<std::size_t>(rows), kNone),
       offset_(static_cast<std::size_t>(rows), 0.0) {}
 
-bool ConstraintRows::update(std::uint32_t key, bool enter, bool leave, double time) noexcept {
+bool ConstraintRows::update(std::uint32_t key, bool enter, bool leave, double time,
+                            bool lost) noexcept {
   char& s = state_[key];
   if (s == kInactive && enter && !leave) {
     s = kActive;
@@ -21,7 +22,7 @@ bool ConstraintRows::update(std::uint32_t key, bool enter, bool leave, double ti
     dwell_[key] = time - released_at_[key] < kChatterWindow ? std::min(2 * dwell_[key], kMaxDwell)
                                                             : kMinDwell;
   }
-  if (s == kActive && leave && time - since_[key] >= dwell_[key]) {
+  if (s == kActive && (lost || (leave && time - since_[key] >= dwell_[key]))) {
     released_at_[key] = time;
     s = kInactive;
     if (row_of_[key] >= 0) {
@@ -57,9 +58,13 @@ double ConstraintRows::reference(int row, double regulation, double braking_rate
 }
 
 double ConstraintRows::brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j,
-                                   double max_acceleration) {
+                                   double max_acceleration, double level_singular) {
   const double inf = j.cwiseAbs().maxCoeff();
-  return inf > 0 ? 0.9 * max_acceleration * j.squaredNorm() / inf : 0.0;
+  if (!(inf > 0)) return 0.0;
+  const double unprojected = kBrakingShare * max_acceleration * j.squaredNorm() / inf;
+  return level_singular > 0
+             ? std::min(unprojected, kBrakingShare * max_acceleration * level_singular)
+             : unprojected;
 }
 
 }  // namespace clearance::control

@@ -218,12 +218,19 @@ void Controller::correctSamples(const ProximityInput& proximity,
 void Controller::assemble(double decay) noexcept {
   stack_.count = 0;
   int current = 0;
+  bool below_constraint = false, constraint_seen = false;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const Entry& e = entries_[i];
     if (i == 0 || e.level != current) {
       current = e.level;
-      stack_.levels[static_cast<std::size_t>(stack_.count++)].rows = 0;
+      below_constraint = constraint_seen;
+      LevelStack::Level& fresh = stack_.levels[static_cast<std::size_t>(stack_.count++)];
+      fresh.rows = 0;
+      fresh.trust_radius =
+          below_constraint ? settings_.trust_radius : std::numeric_limits<double>::infinity();
+      fresh.goal_damping = below_constraint ? settings_.goal_damping : 0.0;
     }
+    if (e.task->isConstraint()) constraint_seen = true;
     LevelStack::Level& L = stack_.levels[static_cast<std::size_t>(stack_.count - 1)];
     const int m = e.task->rows();
     L.J.middleRows(L.rows, m) = e.task->jacobian();
@@ -288,7 +295,12 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   context.time = time_;
   context.previous_command = &previous_;
   ConstraintRows::Changes rows;
-  for (Entry& e : entries_) {
+  int level_index = -1, previous_level = 0;
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    Entry& e = entries_[i];
+    if (i == 0 || e.level != previous_level) ++level_index;
+    previous_level = e.level;
+    context.level_singular = solve_report_.min_singular[static_cast<std::size_t>(level_index)];
     e.task->update(context);
     const auto c = e.task->changedRows();
     rows.assigned += c.assigned;

@@ -163,8 +163,12 @@ void GazeTask::update(const TaskContext& c) noexcept {
 }
 
 JointLimitTask::JointLimitTask(std::string name, const model::Model& model, double kappa,
-                               double margin)
-    : Task(std::move(name), 1, model.nv, kappa) {
+                               double margin, double max_acceleration)
+    : Task(std::move(name), 1, model.nv, kappa),
+      max_acceleration_(max_acceleration),
+      row_(1, 1),
+      gradient_(Eigen::VectorXd::Zero(model.nv)),
+      direction_(Eigen::VectorXd::Zero(model.nv)) {
   for (const model::Joint& j : model.joints) {
     if (j.v_index < 0 || j.type == model::JointType::Floating) continue;
     if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.upper > j.lower)) continue;
@@ -175,23 +179,34 @@ JointLimitTask::JointLimitTask(std::string name, const model::Model& model, doub
 }
 
 void JointLimitTask::update(const TaskContext& c) noexcept {
-  // Eq. 12-13: V = ½ Σ α²/Δq, ∂V/∂q_i = α_i/Δq_i. The row ∇Vᵀ with reference −κ‖∇V‖² yields
-  // q̇ = −κ∇V (eq. 9-11) where the levels above leave room.
-  double V = 0.0, g2 = 0.0;
+  // Eq. 12-13: V = ½ Σ α²/Δq, ∂V/∂q_i = α_i/Δq_i; eq. 9-11 ask q̇ = −κ∇V, i.e. n·q̇ = −κ‖∇V‖.
+  potential_ = 0.0;
   active_ = 0;
-  jacobian_.setZero();
+  gradient_.setZero();
   for (const Bound& b : bounds_) {
     const double q = (*c.q)[b.q];
     const double alpha = q < b.lower ? q - b.lower : (q > b.upper ? q - b.upper : 0.0);
     if (alpha == 0.0) continue;
     ++active_;
-    V += 0.5 * alpha * alpha / b.range;
-    const double g = alpha / b.range;
-    jacobian_(0, b.v) = g;
-    g2 += g * g;
+    potential_ += 0.5 * alpha * alpha / b.range;
+    gradient_[b.v] = alpha / b.range;
   }
-  error_[0] = V;
-  reference_[0] = -gain_ * g2;
+  const double norm = gradient_.norm();
+  jacobian_.setZero();
+  reference_[0] = 0.0;
+  error_[0] = potential_;
+  // On while some joint is past its threshold; released once all are back inside and the dwell
+  // has passed. Until then the row keeps its last direction with a zero regulation: dropping it
+  // at the threshold would hand that direction to the levels below in one step.
+  if (!row_.update(0, active_ > 0, active_ == 0, c.time)) return;
+  if (norm > 0.0) direction_ = gradient_ / norm;
+  jacobian_.row(0) = direction_.transpose();
+  const double regulation = -gain_ * norm;
+  const double velocity = c.previous_command ? direction_.dot(*c.previous_command) : 0.0;
+  row_.assign(0, velocity, regulation);
+  reference_[0] = row_.reference(
+      0, regulation, ConstraintRows::brakingRate(direction_, max_acceleration_, c.level_singular),
+      c.dt);
 }
 
 }  // namespace clearance::control

@@ -55,10 +55,11 @@ void evaluatePair(const ProximityModel& model, const model::Model& robot, const 
                   bool always_exact) {
   const ProximitySettings& s = model.settings();
   // A pair is monitored up to the monitoring distance, and never culled inside its own
-  // activation distance (an obstacle's may exceed the monitoring distance). A pair a task names
-  // (eq. 19) is never culled.
-  const double monitored = always_exact ? std::numeric_limits<double>::infinity()
-                                        : std::max(s.monitoring_distance, out.activation_distance);
+  // activation distance plus the margin (an obstacle's may exceed the monitoring distance). A
+  // pair a task names (eq. 19) is never culled.
+  const double monitored =
+      always_exact ? std::numeric_limits<double>::infinity()
+                   : std::max(s.monitoring_distance, out.activation_distance + s.activation_margin);
   auto reportFar = [&](double lower_bound) {
     if (out.exact) out.gradient.setZero();
     out.exact = false;

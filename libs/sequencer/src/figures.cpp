@@ -91,11 +91,13 @@ std::string svgPlot(const std::string& title, const std::string& x_label,
 void Series::add(double t, const control::Controller& controller,
                  const control::ProximityInput& fresh, const std::vector<PairRef>& watch,
                  const System& system, const proximity::ProximityData& data, double min_distance,
-                 double qdot_norm, const control::StepReport& report) {
+                 double qdot_norm, double dq_step, const control::StepReport& report) {
   const std::size_t n = t_.size();
   t_.push_back(t);
   min_distance_.push_back(min_distance);
   qdot_norm_.push_back(qdot_norm);
+  dq_step_.push_back(dq_step);
+  scale_.push_back(report.scale);
   safety_.push_back(control::safetyStateName(report.safety));
   for (int i = 0; i < controller.taskCount(); ++i) {
     auto& v = task_error_[controller.task(i).name()];
@@ -144,7 +146,7 @@ void Series::write(const std::string& dir, const SimResult& result,
   csv << ",min_distance";
   for (const auto& w : watch_names_)
     csv << ",distance:" << w;
-  csv << ",qdot_norm,safety,event\n";
+  csv << ",qdot_norm,dq_step,scale,safety,event\n";
   std::map<std::size_t, std::string> events;
   for (const auto& tr : result.transitions)
     events[static_cast<std::size_t>(std::llround(tr.t / result.dt))] += tr.event;
@@ -158,7 +160,7 @@ void Series::write(const std::string& dir, const SimResult& result,
     csv << "," << min_distance_[i];
     for (const auto& w : watch_distance_)
       csv << "," << w[i];
-    csv << "," << qdot_norm_[i] << "," << safety_[i] << ",";
+    csv << "," << qdot_norm_[i] << "," << dq_step_[i] << "," << scale_[i] << "," << safety_[i] << ",";
     const auto e = events.find(i);
     if (e != events.end()) csv << "\"" << e->second << "\"";
     csv << "\n";

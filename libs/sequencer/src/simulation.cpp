@@ -156,6 +156,7 @@ class Run {
   std::map<control::PairKey, double> previous_distance_, crossing_time_;
   std::vector<double> solver_us_, proximity_us_;
   Eigen::VectorXd last_command_;
+  double last_dq_step_ = 0.0;
   double base_start_ = 0.0;
   Series series_;
 };
@@ -350,6 +351,7 @@ SimResult Run::run() {
                        : "")});
     if (!command.allFinite()) result_.nan_seen = true;
     const double dq_step = (command - last_command_).lpNorm<Eigen::Infinity>();
+    last_dq_step_ = dq_step;
     if (dq_step > result_.max_dq_step) {
       result_.max_dq_step = dq_step;
       result_.max_dq_step_t = t;
@@ -441,7 +443,7 @@ void Run::record(double t, const control::ProximityInput& fresh) {
   }
   series_.add(t, *controller_, fresh, scenario_.watch, system_,
               *this->frames_[seq_ % frames_.size()], min_d, controller_->command().norm(),
-              controller_->report());
+              last_dq_step_, controller_->report());
 }
 
 void Run::finish() {

@@ -21,6 +21,8 @@ control::ControllerSettings controllerSettings(const config::ControlConfig& c) {
                                            : control::Transition::Task;
   s.damping.threshold = c.damping_threshold;
   s.damping.damping = c.damping;
+  s.trust_radius = c.trust_radius;
+  s.goal_damping = c.goal_damping;
   return s;
 }
 

@@ -105,7 +105,8 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
   }
   if (s.type == "joint_limits")
     return std::make_unique<control::JointLimitTask>(s.name, m, s.gain.value_or(cc.kappa),
-                                                     s.margin.value_or(cc.joint_limit_margin));
+                                                     s.margin.value_or(cc.joint_limit_margin),
+                                                     cc.max_acceleration);
   if (s.type == "collision") {
     control::CollisionTask::Settings settings;
     settings.form = s.form;

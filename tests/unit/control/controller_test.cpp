@@ -492,6 +492,7 @@ TEST(ControllerInputs, InvalidProximitySamplesTriggerTheStop) {
 
 struct LimitRun {
   double max_q = -1e9, final_q = 0, other_error = 0;
+  double crossing_speed = 0;  ///< the elbow's q̇ the step it crossed its threshold
 };
 
 LimitRun limitRun(bool with_limits, double kappa) {
@@ -508,9 +509,12 @@ LimitRun limitRun(bool with_limits, double kappa) {
   c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 2.0, target), 1);
   Sim sim{m, settings.dt, q0};
   LimitRun run;
+  const double threshold = j.upper - 0.1 * (j.upper - j.lower);
   for (int k = 0; k < 1000; ++k) {
-    sim.step(c);
+    const double before = sim.q[j.q_index];
+    const VectorXd& v = sim.step(c);
     EXPECT_EQ(c.safety(), SafetyState::Running);
+    if (before <= threshold && sim.q[j.q_index] > threshold) run.crossing_speed = v[j.v_index];
     run.max_q = std::max(run.max_q, sim.q[j.q_index]);
   }
   run.final_q = sim.q[j.q_index];
@@ -534,7 +538,14 @@ TEST(ControllerJointLimits, LimitTaskAboveFullRankPostureKeepsTheJointInside) {
               << run.final_q << " (" << run.final_q - threshold << " past the threshold), "
               << "other joint's posture error " << run.other_error << "\n";
     EXPECT_LE(run.max_q, j.upper) << "κ " << kappa;
-    EXPECT_LT(run.max_q, threshold + 0.1 * (j.upper - threshold)) << "κ " << kappa;
+    // The row brakes the joint from its crossing speed at kBrakingShare · q̈_max (it is a unit
+    // row here): it overshoots the threshold by the braking distance, and no more.
+    const double braking = run.crossing_speed * run.crossing_speed /
+                           (2 * control::ConstraintRows::kBrakingShare * settingsFor().max_acceleration);
+    std::cout << "    crossing at " << run.crossing_speed << " rad/s: overshoot "
+              << run.max_q - threshold << ", braking distance " << braking << "\n";
+    EXPECT_GT(run.crossing_speed, 0.1) << "κ " << kappa << ": the joint must cross moving";
+    EXPECT_LT(run.max_q, threshold + braking + 2e-3) << "κ " << kappa;
     // The posture still drives the other joints.
     EXPECT_LT(run.other_error, 1e-3) << "κ " << kappa;
   }

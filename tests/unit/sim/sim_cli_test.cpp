@@ -274,18 +274,25 @@ TEST(SimCli, TwoContactsHoldWithOneRowPerPairAndNotWithTheScalarTask) {
   EXPECT_FALSE(collided);
   const Contacts scalar = twoContacts("jvrc1", "two_contacts_scalar", &collided);
   EXPECT_FALSE(collided);
-  double scalar_fall = 0;
+  double scalar_fall = 0, scalar_final = 1e9;
   for (int k = 0; k < 2; ++k) {
     EXPECT_LT(multi.start[k], alpha) << "pair " << k << " must start inside α";
     EXPECT_GE(multi.lowest[k], multi.start[k] - 1e-4) << "pair " << k;
     EXPECT_NEAR(multi.final[k], alpha, 1e-3) << "pair " << k;
+    EXPECT_GE(multi.final[k], alpha) << "pair " << k << ": one row per pair leaves it outside α";
     scalar_fall = std::max(scalar_fall, scalar.start[k] - scalar.lowest[k]);
+    scalar_final = std::min(scalar_final, scalar.final[k]);
   }
   std::cout << "[ two_contacts ] start " << multi.start[0] << ", " << multi.start[1]
             << "; multi falls " << multi.start[0] - multi.lowest[0] << ", "
             << multi.start[1] - multi.lowest[1] << " and ends at " << multi.final[0] << ", "
-            << multi.final[1] << "; scalar falls up to " << scalar_fall << " m\n";
-  EXPECT_GE(scalar_fall, 2e-3);
+            << multi.final[1] << "; scalar falls up to " << scalar_fall << " m and ends with "
+            << scalar_final << " m\n";
+  // The scalar task (eq. 14-16) leaves the pull a direction that trades one pair's distance
+  // against the other's: it settles with a pair held inside α, where one row per pair does not.
+  // (With the goal levels' step damping, the pull no longer drives a pair 2 mm below its start
+  // within the run: see the README.)
+  EXPECT_LT(scalar_final, alpha - 2e-4);
   // Without avoidance, the pull drives the elbow into its neighbour.
   const Sim control = runSim("--config " + deployment("jvrc1") + " --scenario " +
                              scenario("two_contacts") + " --no-avoidance");

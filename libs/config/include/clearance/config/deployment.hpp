@@ -89,6 +89,10 @@ struct ControlConfig {
   int collision_rows = 5;           ///< N_c of the multi-dimensional task (eq. 18)
   double damping = 1e-3;            ///< damping factor used below damping_threshold
   double damping_threshold = 1e-3;  ///< singular values below this are damped
+  /// Largest joint-velocity step one level may add (rad/s, 2-norm); see control::DampingSettings.
+  double trust_radius = 1.0;
+  /// Step damping (σ threshold) of the levels below the collision task; see control::LevelStack.
+  double goal_damping = 0.1;
   double max_acceleration = 20.0;   ///< q̈_max (rad/s²): the stop ramp's slope
   int staleness_states = 3;         ///< inputs older than this many states stop the robot
   double stop_ramp = 0.1;           ///< s; lengthened to ‖q̇_max‖∞ / q̈_max when too short

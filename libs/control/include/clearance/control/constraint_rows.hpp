@@ -8,8 +8,9 @@
 // −k·e) has full strength from its first cycle, so it is pushed like a task under eq. 7: at
 // activation the row asks the task velocity the constraint already has, j·q̇(τ⁻), which leaves
 // q̇ unchanged, and the difference to the regulation reference shrinks linearly at the largest
-// rate q̈_max allows a minimum-norm solution along j: a = 0.9 q̈_max ‖j‖₂² / ‖j‖∞ (a tenth of the
-// budget left to the other tasks). The constraint brakes as hard as the robot may, not over 1/μ.
+// rate q̈_max allows a minimum-norm solution along j, projected by the levels above (see
+// brakingRate; half of the budget is left to the levels below). The constraint brakes as hard as
+// the robot may, not over 1/μ.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -29,7 +30,9 @@ class ConstraintRows {
   /// threshold and can block lower tasks): a released key that lower tasks push straight back
   /// would chatter, so each re-activation within kChatterWindow of a release doubles the key's
   /// dwell (from kMinDwell up to kMaxDwell); a key left alone for longer starts again at kMinDwell.
-  bool update(std::uint32_t key, bool enter, bool leave, double time) noexcept;
+  /// `lost`: the key has no usable data this cycle (a pair without an exact sample): it is
+  /// released at once, whatever its dwell, since its row has nothing left to hold.
+  bool update(std::uint32_t key, bool enter, bool leave, double time, bool lost = false) noexcept;
   static constexpr double kMinDwell = 0.2, kMaxDwell = 5.0, kChatterWindow = 1.0;
   bool active(std::uint32_t key) const { return state_[key] != kInactive; }
   /// The key's row, or -1.
@@ -41,6 +44,8 @@ class ConstraintRows {
   /// This cycle's reference of a row: regulation + the activation offset, which then relaxes
   /// toward zero by `braking_rate · dt`.
   double reference(int row, double regulation, double braking_rate, double dt) noexcept;
+  /// The activation offset a row still carries (task velocity units).
+  double offset(int row) const { return offset_[static_cast<std::size_t>(row)]; }
   /// Rows used, and the key each holds (meaningful when used).
   bool used(int row) const { return key_of_[static_cast<std::size_t>(row)] != kNone; }
   std::uint32_t key(int row) const { return key_of_[static_cast<std::size_t>(row)]; }
@@ -62,8 +67,17 @@ class ConstraintRows {
   int overflow() const { return overflow_; }
   long long overflowTotal() const { return overflow_total_; }
 
-  /// The braking rate of a row with Jacobian j (see above); 0 for a zero row.
-  static double brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j, double max_acceleration);
+  /// The braking rate of a row with Jacobian j: kBrakingShare · q̈_max · ‖j‖₂² / ‖j‖∞, the
+  /// rate at which a minimum-norm solution along j changes no joint faster than that share of
+  /// q̈_max; and at most kBrakingShare · q̈_max · σ when the row's level had smallest singular
+  /// value σ in the previous cycle (`level_singular` > 0): in the null space of the levels above,
+  /// the same change of ṡ asks up to 1/σ of q̇ (a joint-limit row with σ = 0.22 under the
+  /// distance task stepped 0.16 rad/s at the unprojected rate). 0 for a zero row.
+  static double brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j, double max_acceleration,
+                            double level_singular = 0.0);
+  /// The share of q̈_max a braking row takes; the rest is left to the levels below, which
+  /// respond to the braking.
+  static constexpr double kBrakingShare = 0.5;
 
  private:
   static constexpr char kInactive = 0, kActive = 1;

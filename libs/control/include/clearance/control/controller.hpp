@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +46,12 @@ struct ControllerSettings {
   double velocity_limit_scale = 1.0;  ///< of the model's velocity limits
   Transition transition = Transition::Task;
   DampingSettings damping;
+  /// The trust radius (rad/s) of the levels below the first level holding a constraint task
+  /// (collision avoidance): the goals that may be pressed against it. The levels above it (feet,
+  /// CoM) and the constraint level itself are never shortened. See LevelStack::Level.
+  double trust_radius = std::numeric_limits<double>::infinity();
+  /// The step damping of the same levels (LevelStack::Level::goal_damping); 0: none.
+  double goal_damping = 0.0;
 };
 
 /// One robot state as the controller reads it.

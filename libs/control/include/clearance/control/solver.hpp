@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <limits>
 #include <vector>
 
 namespace clearance::control {
@@ -18,6 +19,19 @@ struct LevelStack {
     Eigen::MatrixXd J;  ///< max_rows x nv; the first `rows` rows are used
     Eigen::VectorXd r;  ///< max_rows; the reference task velocities of those rows
     int rows = 0;
+    /// Largest ‖Δq̇_i‖₂ this level may add (rad/s). A level whose exact step is longer gets the
+    /// extra damping ε² that brings its step to this length (the trust-region step of
+    /// Levenberg-Marquardt, Moré 1978); its projector stays undamped, so the levels below stay
+    /// out of its directions. A goal pressed against a constraint above it meets an algorithmic
+    /// singularity (σ of J_i P_{i-1} of 1e-3 while its residual is 0.3 m/s, measured on JVRC-1's
+    /// reach into the ball), where the exact step asks hundreds of rad/s. Infinite: off.
+    double trust_radius = std::numeric_limits<double>::infinity();
+    /// Damping of this level's step (not of its projector) below σ = goal_damping, in the
+    /// variable form of DampingSettings with threshold = damping = goal_damping: a direction of
+    /// J_i P_{i-1} with σ ≪ goal_damping moves the task by σ per rad/s of the joints and is left
+    /// alone, instead of being driven at up to the trust radius (the ball: the reach's σ swung
+    /// 0.001-0.02 between steps, its capped 1 rad/s step flipped sign each time). 0: off.
+    double goal_damping = 0.0;
   };
   std::vector<Level> levels;  ///< max_levels; the first `count` are used
   int count = 0;
@@ -28,10 +42,16 @@ struct LevelStack {
 /// What one solve saw, per level (for status, figures and tests).
 struct SolveReport {
   explicit SolveReport(int max_levels = 0)
-      : min_singular(max_levels, 0.0), damped(max_levels, false), rank(max_levels, 0) {}
+      : min_singular(max_levels, 0.0),
+        damped(max_levels, false),
+        rank(max_levels, 0),
+        trimmed(max_levels, false),
+        step(max_levels, 0.0) {}
   std::vector<double> min_singular;  ///< smallest nonzero singular value of J_i P_{i-1}
   std::vector<bool> damped;          ///< a singular value fell below the damping threshold
   std::vector<int> rank;             ///< singular values above the rank tolerance
+  std::vector<bool> trimmed;         ///< the level's step was brought to the trust radius
+  std::vector<double> step;          ///< ‖Δq̇_i‖₂, the level's share of q̇ (rad/s)
 };
 
 class StackSolver {
@@ -76,7 +96,10 @@ class ProjectionSolver final : public StackSolver {
   Eigen::MatrixXd A_;             ///< max_rows x nv: J_i P_{i-1}
   Eigen::MatrixXd B_;             ///< max_rows x nv: f(Σ) Uᵀ A
   Eigen::MatrixXd C_;             ///< max_rows x nv: Uᵀ A
-  Eigen::VectorXd residual_, y_;
+  Eigen::VectorXd residual_, y_, sigma2_, base_eps2_, step_eps2_;
+  /// The extra damping that brings a level's step to the trust radius, or 0 when it is shorter.
+  double trustDamping(int m, double radius) const noexcept;
+  static constexpr int kTrustIterations = 60;
   /// The eigen-decomposition of an m x m Gram matrix, with every buffer it needs. Eigen's
   /// SelfAdjointEigenSolver::compute allocates a Householder workspace on each call; this runs
   /// its two stages (tridiagonalisation, implicit QL on the tridiagonal) with a kept workspace.

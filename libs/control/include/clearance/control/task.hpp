@@ -28,6 +28,10 @@ struct TaskContext {
   double time = 0.0;  ///< controller clock (s)
   /// The command of the previous cycle (q̇(τ⁻)), for tasks that keep their own continuity.
   const Eigen::VectorXd* previous_command = nullptr;
+  /// The smallest singular value of J_i P_{i-1} of this task's level in the previous cycle (0:
+  /// unknown). A row's task velocity ṡ changes q̇ by up to |Δṡ| / σ: the braking rate of
+  /// constraint rows is bounded by it (ConstraintRows::brakingRate).
+  double level_singular = 0.0;
 };
 
 class Task {
@@ -58,6 +62,9 @@ class Task {
   /// task references and cannot push the new constraint's pair on (a joint-space blend there
   /// overrode the braking row and let JVRC-1 collide).
   virtual ConstraintRows::Changes changedRows() { return {}; }
+  /// True for the constraints of the stack (collision avoidance): the levels below the first
+  /// one holding a constraint are goals, whose steps the trust radius bounds.
+  virtual bool isConstraint() const { return false; }
   /// The norm reported for the task (|e|, or what the task deems meaningful).
   virtual double errorNorm() const { return error_.norm(); }
 

@@ -104,16 +104,26 @@ class GazeTask final : public Task {
 };
 
 /// Joint-limit avoidance by gradient projection (eq. 8, 12-13): V = ½ Σ α_i² / Δq_i with α_i the
-/// excursion past thresholds placed `margin`·Δq inside the limits. As one row J = ∇Vᵀ with
-/// reference −κ‖∇V‖², it gives q̇ = −κ∇V in the null space of the levels above and locks that
-/// direction for the levels below, so a full-rank posture task placed below cannot undo it.
+/// excursion past thresholds placed `margin`·Δq inside the limits. As one row along
+/// n = ∇V/‖∇V‖ with reference −κ‖∇V‖ it gives q̇ = −κ∇V in the null space of the levels above
+/// and locks that direction for the levels below, so a full-rank posture task placed below cannot
+/// undo it.
+///
+/// The row ∇Vᵀ itself (reference −κ‖∇V‖²) is scale-free: the first cycle a joint crosses its
+/// threshold by a nanoradian, it already stops the joint's motion along n (0.6-1.4 rad/s jumps on
+/// JVRC-1, then chatter as the joint left and re-entered). The normalised row is a constraint
+/// row like a collision pair's: it starts from the velocity the joints have along n and brakes at
+/// the rate q̈_max allows (ConstraintRows), and its release is blended like a removal.
 class JointLimitTask final : public Task {
  public:
-  JointLimitTask(std::string name, const model::Model& model, double kappa, double margin);
+  JointLimitTask(std::string name, const model::Model& model, double kappa, double margin,
+                 double max_acceleration = 20.0);
   const char* type() const override { return "joint_limits"; }
   void update(const TaskContext& context) noexcept override;
-  double errorNorm() const override { return error_[0]; }
+  double errorNorm() const override { return potential_; }
   int activeJoints() const { return active_; }
+  bool keepsOwnContinuity() const override { return true; }
+  ConstraintRows::Changes changedRows() override { return row_.takeChanges(); }
 
  private:
   struct Bound {
@@ -121,6 +131,11 @@ class JointLimitTask final : public Task {
     double lower = 0, upper = 0, range = 1;
   };
   std::vector<Bound> bounds_;
+  double max_acceleration_;
+  ConstraintRows row_;
+  Eigen::VectorXd gradient_;   ///< ∇V over nv
+  Eigen::VectorXd direction_;  ///< n, the last nonzero ∇V/‖∇V‖
+  double potential_ = 0.0;    ///< V
   int active_ = 0;
 };
 
@@ -148,6 +163,7 @@ class CollisionTask final : public Task {
     const auto a = pairs_.takeChanges(), b = scalar_.takeChanges();
     return {a.assigned + b.assigned, a.released + b.released};
   }
+  bool isConstraint() const override { return true; }
   void update(const TaskContext& context) noexcept override;
   /// V of eq. 14 over the pairs below their activation distance.
   double errorNorm() const override { return cost_; }
@@ -168,6 +184,7 @@ class CollisionTask final : public Task {
   int nv_;
   ConstraintRows pairs_;   ///< Multi: N_c rows keyed by pair; Scalar: activity per pair
   ConstraintRows scalar_;  ///< Scalar: the one row, keyed 0
+  Eigen::VectorXd scalar_direction_;  ///< Scalar: the last nonzero row, held while V = 0
   std::vector<char> filter_;
   std::vector<int> candidates_;  ///< scratch: sample indices
   int active_count_ = 0;

@@ -21,10 +21,15 @@ namespace clearance::proximity {
 
 struct ProximitySettings {
   /// Pairs whose broad-phase lower bound (distance of the bounding spheres, or GJK's own lower
-  /// bound) exceeds this (m), or their activation distance when larger, skip the exact query and
-  /// are reported far: exact = false, that bound as their distance, zero gradient, and zero
-  /// witness points (not meaningful).
+  /// bound) exceeds this (m), or their activation distance plus activation_margin when larger,
+  /// skip the exact query and are reported far: exact = false, that bound as their distance,
+  /// zero gradient, and zero witness points (not meaningful).
   double monitoring_distance = 0.10;
+  /// A pair is computed exactly up to this far (m) past its own activation distance, so that a
+  /// constraint row keeps its gradient while it is released (past α + release) and a lagged
+  /// frame's first-order correction has one. An obstacle whose activation equalled the
+  /// monitoring distance went inexact 20 µm past α, and its row vanished in one step.
+  double activation_margin = 0.02;
   geometry::DistanceSettings distance;
   bool gradients = true;
 };

@@ -30,13 +30,15 @@ class Series {
   void add(double t, const control::Controller& controller, const control::ProximityInput& fresh,
            const std::vector<PairRef>& watch, const System& system,
            const proximity::ProximityData& data, double min_distance, double qdot_norm,
-           const control::StepReport& report);
+           double dq_step, const control::StepReport& report);
   /// timeseries.csv, gradients.csv, distances.svg, gradients.svg, errors.svg.
   void write(const std::string& dir, const SimResult& result,
              const std::vector<std::string>& task_order) const;
 
  private:
   std::vector<double> t_, min_distance_, qdot_norm_;
+  std::vector<double> dq_step_;  ///< ‖q̇_k − q̇_{k−1}‖∞ (rad/s)
+  std::vector<double> scale_;    ///< the velocity-limit scaling of the step (1: none)
   std::map<std::string, std::vector<double>> task_error_;
   std::vector<std::string> watch_names_;
   std::vector<std::vector<double>> watch_distance_;
