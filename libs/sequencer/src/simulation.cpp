@@ -12,6 +12,8 @@
 #include "clearance/config/error.hpp"
 #include "clearance/model/kinematics.hpp"
 #include "clearance/sequencer/figures.hpp"
+#include "clearance/sequencer/scenario_runner.hpp"
+#include "clearance/sequencer/stack_editor.hpp"
 #include "clearance/sequencer/task_factory.hpp"
 #include "clearance/sequencer/walk.hpp"
 
@@ -92,31 +94,47 @@ class Run {
     result_.scenario = scenario_.name;
     result_.stop_ramp = controller_->stopRamp();
     result_.notes = system_.notes;
-    fired_.assign(scenario_.steps.size(), -1.0);
+    editor_ = std::make_unique<StackEditor>(system_, *controller_, options.no_avoidance);
+    runner_ = std::make_unique<ScenarioRunner>(scenario_);
     base_start_ = m.floating_base ? q_[0] : 0.0;
   }
 
   SimResult run();
 
  private:
-  void push(const TaskSpec& spec) {
-    if (options_.no_avoidance && spec.type == "collision") return;
-    auto task = buildTask(spec, build_);
-    controller_->push(std::move(task), spec.level);
-    updateAlwaysExact();
-    noteStackEvent("push " + spec.name);
-    levels_[spec.name] = spec.level;
+  /// A stack action through the editor the controller service uses too; a refusal is the
+  /// scenario's error (exit 2).
+  void editStack(const Action& a, double t) {
+    std::string event;
+    try {
+      event = editor_->apply(a, t, q_, *kinematics_);
+    } catch (const std::invalid_argument& e) {
+      throw config::ConfigError(scenario_.path + ":" + std::to_string(a.line ? a.line : a.task.line) +
+                                ": " + e.what());
+    }
+    if (!event.empty()) noteStackEvent(event);
+    // Pairs that distance tasks name are computed exactly every cycle (never culled).
+    for (auto& f : frames_) {
+      std::fill(f->always_exact.begin(), f->always_exact.end(), 0);
+      for (const control::PairKey key : editor_->exactPairs())
+        f->always_exact[key] = 1;
+    }
   }
 
-  void updateAlwaysExact() {
-    // Pairs that distance tasks name are computed exactly every cycle (never culled).
-    for (auto& f : frames_)
-      std::fill(f->always_exact.begin(), f->always_exact.end(), 0);
-    for (int i = 0; i < controller_->taskCount(); ++i)
-      if (const auto* d = dynamic_cast<const control::DistanceTask*>(&controller_->task(i)))
-        for (auto& f : frames_)
-          f->always_exact[d->pair()] = 1;
-  }
+  /// The conditions' view of this run.
+  class Observer final : public ScenarioObserver {
+   public:
+    explicit Observer(const Run& run) : run_(run) {}
+    std::optional<double> taskError(const std::string& name) const override {
+      const control::Task* task = run_.controller_->find(name);
+      if (!task || run_.controller_->time() <= 0) return std::nullopt;
+      return task->errorNorm();
+    }
+    double pairDistance(const PairRef& pair) const override { return run_.pairDistance(pair); }
+
+   private:
+    const Run& run_;
+  };
 
   /// Names the stack change the next step's transition reports.
   void noteStackEvent(const std::string& what) {
@@ -124,7 +142,6 @@ class Run {
   }
 
   void apply(const Action& a, double t);
-  bool conditionHolds(const Condition& c, double t, std::size_t index) const;
   double pairDistance(const PairRef& p) const;
   control::PairKey pairKey(const PairRef& p) const;
   void record(double t, const control::ProximityInput& fresh);
@@ -143,11 +160,9 @@ class Run {
   TaskBuildContext build_;
   Eigen::VectorXd q_, state_q_;
   std::uint64_t seq_ = 0, state_seq_ = 0;
-  std::vector<double> fired_;
-  std::unique_ptr<WalkPattern> walk_;
+  std::unique_ptr<StackEditor> editor_;
+  std::unique_ptr<ScenarioRunner> runner_;
   std::vector<ActiveFault> faults_;
-  std::vector<std::string> raised_;
-  std::map<std::string, int> levels_;
   std::string pending_events_;
   SimResult result_;
   std::map<std::string, SimResult::TaskStats> task_stats_;
@@ -179,53 +194,13 @@ double Run::pairDistance(const PairRef& p) const {
   return std::numeric_limits<double>::infinity();
 }
 
-bool Run::conditionHolds(const Condition& c, double t, std::size_t index) const {
-  switch (c.kind) {
-    case Condition::Kind::Time:
-      return t >= c.value - 1e-12;
-    case Condition::Kind::After: {
-      for (std::size_t i = 0; i < index; ++i)
-        if (scenario_.steps[i].name == c.name && fired_[i] >= 0)
-          return t >= fired_[i] + c.value - 1e-12;
-      return false;
-    }
-    case Condition::Kind::ErrorBelow: {
-      const control::Task* task = controller_->find(c.name);
-      return task && controller_->time() > 0 && task->errorNorm() < c.value;
-    }
-    case Condition::Kind::DistanceBelow:
-      return pairDistance(c.pair) < c.value;
-    case Condition::Kind::Event:
-      return std::find(raised_.begin(), raised_.end(), c.name) != raised_.end();
-  }
-  return false;
-}
-
 void Run::apply(const Action& a, double t) {
+  if (StackEditor::editsStack(a)) {
+    editStack(a, t);
+    return;
+  }
   auto& obstacles = *system_.setup.obstacles;
   switch (a.kind) {
-    case Action::Kind::Push:
-      push(a.task);
-      break;
-    case Action::Kind::Remove:
-      if (options_.no_avoidance && !controller_->find(a.name)) break;
-      controller_->remove(a.name);
-      noteStackEvent("remove " + a.name);
-      break;
-    case Action::Kind::Update:
-    case Action::Kind::MoveTarget: {
-      control::Task* task = controller_->find(a.name);
-      if (!task) break;
-      if (a.gain) task->setGain(*a.gain);
-      if (a.target) applyTarget(*task, *a.target, build_);
-      controller_->notifyUpdate();
-      noteStackEvent((a.kind == Action::Kind::Update ? "update " : "move target ") + a.name);
-      break;
-    }
-    case Action::Kind::SetLevel:
-      controller_->setLevel(a.name, a.level);
-      noteStackEvent("reorder " + a.name);
-      break;
     case Action::Kind::AddObstacle:
       obstacles.add(proximity::makeObstacle(a.obstacle, system_.model(),
                                             proximity::kDefaultObstacleActivation));
@@ -246,18 +221,8 @@ void Run::apply(const Action& a, double t) {
                   (a.fault.input == FaultSpec::Input::State ? "state " : "proximity ") +
                   (a.fault.kind == FaultSpec::Kind::NaN ? "nan" : "stale")});
       break;
-    case Action::Kind::Walk: {
-      auto* left = dynamic_cast<control::FrameTask*>(controller_->find(a.walk.left_foot));
-      auto* right = dynamic_cast<control::FrameTask*>(controller_->find(a.walk.right_foot));
-      auto* com = dynamic_cast<control::CenterOfMassTask*>(controller_->find(a.walk.com));
-      if (!left || !right || !com)
-        throw config::ConfigError(scenario_.path + ":" + std::to_string(a.line) +
-                                  ": walk: needs frame tasks '" + a.walk.left_foot + "', '" +
-                                  a.walk.right_foot + "' and a com task '" + a.walk.com +
-                                  "' in the stack");
-      walk_ = std::make_unique<WalkPattern>(a.walk, t, *left, *right, *com);
+    default:
       break;
-    }
   }
 }
 
@@ -265,28 +230,27 @@ SimResult Run::run() {
   const model::Model& m = system_.model();
   const double dt = settings_.dt;
   const int steps = static_cast<int>(std::llround(scenario_.duration / dt));
-  for (const TaskSpec& spec : scenario_.tasks)
-    push(spec);
+  for (const TaskSpec& spec : scenario_.tasks) {
+    Action push;
+    push.kind = Action::Kind::Push;
+    push.task = spec;
+    editStack(push, 0.0);
+  }
   last_command_ = Eigen::VectorXd::Zero(m.nv);
   const int report_every = std::max(1, steps / 10);
+  const Observer observer(*this);
   for (int k = 0; k < steps; ++k) {
     const double t = k * dt;
     // External events and scenario steps fire before this cycle's control.
     for (const auto& [name, at] : options_.events)
-      if (t >= at - 1e-12 && std::find(raised_.begin(), raised_.end(), name) == raised_.end())
-        raised_.push_back(name);
+      if (t >= at - 1e-12) runner_->raise(name);
     model::forwardKinematics(m, *kinematics_, q_);
-    for (std::size_t i = 0; i < scenario_.steps.size(); ++i) {
-      if (fired_[i] >= 0) continue;
-      // Steps run in order: a step is armed once the one before it has fired.
-      if (i > 0 && fired_[i - 1] < 0) break;
-      if (!conditionHolds(scenario_.steps[i].when, t, i)) break;
-      fired_[i] = t;
-      result_.steps_reached.emplace_back(scenario_.steps[i].name, t);
-      for (const Action& a : scenario_.steps[i].actions)
+    for (const Step* step : runner_->advance(t, observer)) {
+      result_.steps_reached.emplace_back(step->name, t);
+      for (const Action& a : step->actions)
         apply(a, t);
     }
-    if (walk_) walk_->update(t);
+    editor_->update(t);
 
     // Faults in effect this cycle.
     bool state_stale = false, state_nan = false, prox_stale = false, prox_nan = false;
@@ -435,7 +399,8 @@ void Run::record(double t, const control::ProximityInput& fresh) {
     const auto* foot = dynamic_cast<const control::FrameTask*>(controller_->find(name));
     if (!foot) continue;
     const double err = (foot->position() - foot->targetPosition()).norm();
-    const bool swing = walk_ && walk_->swinging(t) == (std::string(name) == "right_foot" ? 0 : 1);
+    const WalkPattern* walk = editor_->walk();
+    const bool swing = walk && walk->swinging(t) == (std::string(name) == "right_foot" ? 0 : 1);
     if (swing)
       result_.swing_foot_error = std::max(result_.swing_foot_error, err);
     else if (t > 0)

@@ -21,6 +21,10 @@ class WalkPattern {
   double endTime() const { return start_ + spec_.steps * spec_.duration; }
   /// The foot that swings in the current step: 0 right, 1 left, -1 none.
   int swinging(double t) const;
+  /// The names of the tasks it drives.
+  const std::string& leftTask() const { return spec_.left_foot; }
+  const std::string& rightTask() const { return spec_.right_foot; }
+  const std::string& comTask() const { return spec_.com; }
 
  private:
   WalkSpec spec_;
