@@ -5,6 +5,7 @@
 
 #include "clearance/config/error.hpp"
 #include "clearance/config/yaml_reader.hpp"
+#include "clearance/sequencer/stack_editor.hpp"
 
 namespace clearance::sequencer {
 namespace {
@@ -356,6 +357,17 @@ class ScenarioReader {
 };
 
 }  // namespace
+
+Action parseCommand(const YAML::Node& node, const System& system, const std::string& origin) {
+  const YamlReader in(origin);
+  const ScenarioReader read(in, system);
+  Action a = read.action(node, "command");
+  if (!StackEditor::editsStack(a) || a.kind == Action::Kind::Walk)
+    in.fail(node, "command",
+            "task commands push, remove, update, move_target or set_level; obstacles have "
+            "their own topic, faults and walks belong to scenarios");
+  return a;
+}
 
 Scenario loadScenario(const std::string& path, const System& system) {
   const YAML::Node root = YamlReader::loadFile(path, "scenario file");

@@ -13,6 +13,7 @@
 #include "clearance/model/kinematics.hpp"
 #include "clearance/sequencer/figures.hpp"
 #include "clearance/sequencer/scenario_runner.hpp"
+#include "clearance/sequencer/simulated_robot.hpp"
 #include "clearance/sequencer/stack_editor.hpp"
 #include "clearance/sequencer/task_factory.hpp"
 #include "clearance/sequencer/walk.hpp"
@@ -27,17 +28,6 @@ double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   const auto i = static_cast<std::size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5));
   return v[i];
-}
-
-/// The simulated robot: integrates the command and stops at the joint limits (DESIGN.md's
-/// default robot-state).
-void integrateRobot(const model::Model& m, Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                    double dt) {
-  model::integrate(m, q, v, dt, q);
-  for (const model::Joint& j : m.joints) {
-    if (j.q_index < 0 || j.type == model::JointType::Floating) continue;
-    q[j.q_index] = std::min(std::max(q[j.q_index], j.lower), j.upper);
-  }
 }
 
 struct ActiveFault {
@@ -84,6 +74,7 @@ class Run {
     faulty_ = std::make_unique<SampleBuffer>(system_.layout);
     kinematics_ = std::make_unique<model::Data>(m);
     q_ = system_.setup.referenceConfiguration();
+    robot_ = std::make_unique<SimulatedRobot>(m, q_, settings_.max_acceleration);
     state_q_ = q_;
     model::forwardKinematics(m, *kinematics_, q_);
     build_.system = &system_;
@@ -160,6 +151,7 @@ class Run {
   TaskBuildContext build_;
   Eigen::VectorXd q_, state_q_;
   std::uint64_t seq_ = 0, state_seq_ = 0;
+  std::unique_ptr<SimulatedRobot> robot_;
   std::unique_ptr<StackEditor> editor_;
   std::unique_ptr<ScenarioRunner> runner_;
   std::vector<ActiveFault> faults_;
@@ -331,7 +323,8 @@ SimResult Run::run() {
     pending_events_.clear();
     record(t, fresh);
     last_command_ = command;
-    integrateRobot(m, q_, command, dt);
+    robot_->step(command, dt);
+    q_ = robot_->q();
     if (options_.progress && (k + 1) % report_every == 0)
       *options_.progress << "sim: " << scenario_.name << " t = " << (k + 1) * dt << " s, "
                          << controller_->taskCount() << " tasks, min distance "

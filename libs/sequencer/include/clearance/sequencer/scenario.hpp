@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "clearance/config/deployment.hpp"
 #include "clearance/control/tasks.hpp"
 #include "clearance/sequencer/system.hpp"
@@ -143,5 +145,11 @@ struct Scenario {
 /// Loads and checks a scenario against a deployment. Throws config::ConfigError
 /// "FILE:LINE: KEY: what was expected" for an unknown task type, role, link, pair or field.
 Scenario loadScenario(const std::string& path, const System& system);
+
+/// A task command: one `do:` entry of a scenario ({push: {...}}, {remove: NAME}, {update: {...}},
+/// {move_target: {...}}, {set_level: {...}}), from any node with that shape (a scenario file, the
+/// CLI's JSON, a DDS message turned into a node): one schema and one validation for the three
+/// encodings. `origin` names the command in errors. Throws config::ConfigError naming the field.
+Action parseCommand(const YAML::Node& node, const System& system, const std::string& origin);
 
 }  // namespace clearance::sequencer
