@@ -1,65 +1,68 @@
 #!/usr/bin/env bash
-# The demo: on a fresh Debian 12 machine, installs what is missing, builds Clearance, and runs it
-# on the default humanoid (config/robots/humanoid, no outside files) or on the deployment given:
-# the model, its STP-BV collision bodies and pair set, and one proximity cycle at the reference
-# posture. Prints a summary and writes it as JSON (build-demo/demo-summary.json).
-#
-# The four DDS services of DESIGN.md (robot-state, proximity, controller, sequencer) arrive with
-# later work; this script will then launch them from config/deployments/humanoid.yaml.
+# The README's first command. On a fresh Debian 12 machine: installs what is missing, builds,
+# launches the four services on the default humanoid with the ball scenario, moves the ball
+# mid-run from a separate process, and ends with the summary printed and written to
+# out/demo/summary.json, the figures beside it (out/ is ignored by git).
+#   deploy/demo.sh [--domain N]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${BUILD_DIR:-$root/build-demo}
-config=${1:-$root/config/deployments/humanoid.yaml}
+build=${BUILD_DIR:-$root/build}
+out=$root/out/demo
+domain_args=()
+if [[ "${1:-}" == "--domain" ]]; then domain_args=(--domain "$2"); fi
 
-step() { printf '\n== %s\n' "$*"; }
-
-step "dependencies"
 "$root/deploy/install-deps.sh" --runtime-only
-
-step "build (Release, -j2)"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCLEARANCE_BUILD_TESTS=OFF \
-  -DCLEARANCE_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$build" -j 2 --target clearance | grep -E "Built target clearance$|error" || true
-cli="$build/services/cli/clearance"
+  -DCLEARANCE_BUILD_BENCHMARKS=OFF > /dev/null
+cmake --build "$build" -j "${JOBS:-2}"
+bin=$build/bin
+config=$root/config/deployments/humanoid.yaml
+rm -rf "$out" && mkdir -p "$out"
 
-out="$build/demo"
-mkdir -p "$out"
+echo "demo: launching the four services (logs in $out/logs)"
+"$bin/clearance" launch --config "$config" --scenario "$root/config/scenarios/ball_obstacle.yaml" \
+  --record "$out" "${domain_args[@]}" > "$out/launch.json" &
+launch=$!
+trap 'kill -TERM $launch 2>/dev/null || true; wait $launch 2>/dev/null || true' INT TERM
 
-step "model: $config"
-"$cli" model --config "$config" --json >"$out/model.json"
-
-step "collision bodies and pairs"
-"$cli" pairs --config "$config" --json >"$out/pairs.json"
-
-step "proximity at the reference posture"
-"$cli" proximity --config "$config" --json >"$out/proximity.json"
-
-python3 - "$out" "$build/demo-summary.json" <<'PY'
+# Progress: the controller's status once a second, until the hand is held back by the ball.
+for _ in $(seq 1 60); do
+  if status=$("$bin/clearance" echo controller_status --config "$config" --count 1 --timeout 2 \
+      "${domain_args[@]}" 2> /dev/null); then
+    python3 - "$status" <<'PY'
 import json, sys
-out, summary_path = sys.argv[1], sys.argv[2]
-model = json.load(open(f"{out}/model.json"))
-pairs = json.load(open(f"{out}/pairs.json"))
-prox = json.load(open(f"{out}/proximity.json"))
-exact = [p for p in prox["pairs"] if p["exact"]]
-closest = min(exact, key=lambda p: p["distance"]) if exact else None
-summary = {
-    "robot": model["name"], "nq": model["nq"], "nv": model["nv"],
-    "actuated_joints": sum(1 for j in model["joints"] if j["q_index"] is not None),
-    "bodies": len(model["bodies"]), "pairs_checked": pairs["count"],
-    "pairs_excluded": pairs["excluded_count"],
-    "stpbv_build": pairs["build"],
-    "in_contact_at_reference": pairs["in_contact_at_reference"],
-    "exact_queries": prox["exact_queries"], "culled_pairs": prox["culled_pairs"],
-    "min_distance_m": prox["min_distance"],
-    "closest_pair": None if closest is None else [closest["a"], closest["b"], closest["distance"]],
-}
-json.dump(summary, open(summary_path, "w"), indent=2)
-print(f"robot {summary['robot']}: nq {summary['nq']}, nv {summary['nv']}, "
-      f"{summary['actuated_joints']} actuated joints, {summary['bodies']} bodies")
-print(f"pairs: {summary['pairs_checked']} checked, {summary['pairs_excluded']} excluded "
-      f"(STP-BVs: {pairs['build']['built']} built, {pairs['build']['from_cache']} from cache, "
-      f"{pairs['build']['seconds']:.3f} s)")
-print(f"reference posture: {prox['exact_queries']} exact queries, {prox['culled_pairs']} culled, "
-      f"min distance {prox['min_distance']:.4f} m" + (f" ({closest['a']} / {closest['b']})" if closest else ""))
-print(f"summary written to {summary_path}")
+s = json.loads(sys.argv[1])
+tasks = ", ".join(f"{t['name']} {t['error']:.3f}" for t in s["tasks"])
+print(f"demo: state {s['state_seq']}  safety {s['safety']}  min distance {s['min_distance']:.3f} m  [{tasks}]")
 PY
+    reach=$(python3 -c 'import json,sys; s=json.loads(sys.argv[1]); print(any(t["name"]=="reach" for t in s["tasks"]))' "$status")
+    [[ "$reach" == "True" ]] && break
+  fi
+  kill -0 $launch 2> /dev/null || break
+  sleep 1
+done
+
+# Mid-run, from this separate process: lift the ball 5 cm where it is (the sequencer placed it
+# in the hand's path; its pose is on the obstacle topic).
+if pose=$("$bin/clearance" echo obstacles --config "$config" --count 1 --timeout 5 "${domain_args[@]}" 2> /dev/null); then
+  moved=$(python3 -c 'import json,sys; o=json.loads(sys.argv[1]); p=o["pose"]; print(f"{p[0]},{p[1]},{p[2]+0.05}")' "$pose")
+  "$bin/clearance" pub obstacle move --config "$config" --name ball --radius 0.125 --position "$moved" \
+    "${domain_args[@]}" && echo "demo: moved the ball to $moved from another process"
+fi
+
+wait $launch && code=0 || code=$?
+trap - INT TERM
+python3 - "$out/summary.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+print(f"demo: scenario {d['scenario']}: success {d['success']}, collisions {d['collisions']}, "
+      f"min distance {d['min_distance']['value']:.4f} m ({d['min_distance']['pair']})")
+lat = d.get("latency_us", {})
+print(f"demo: latency state -> command: median {lat.get('median', float('nan')):.0f} us, "
+      f"p99 {lat.get('p99', float('nan')):.0f} us, max {lat.get('max', float('nan')):.0f} us; "
+      f"deadline misses {d['deadline_misses']}")
+for line in d["success_report"]:
+    print("demo:   " + line)
+PY
+echo "demo: summary in $out/summary.json, time series in $out/timeseries.csv, logs in $out/logs"
+exit $code

@@ -1,0 +1,136 @@
+// clearance-robot-state: owns the robot's clock. Publishes the description (transient-local) and
+// the state at control.rate_hz, and applies the joint velocity commands it receives to the
+// simulated robot (DESIGN.md's default; a hardware bridge replaces this process behind the same
+// topics). Without a fresh command the robot coasts to rest at q̈_max, never jumps.
+#include <algorithm>
+#include <iostream>
+#include <vector>
+
+#include "clearance/config/error.hpp"
+#include "clearance/sequencer/simulated_robot.hpp"
+#include "clearance/sequencer/system.hpp"
+#include "clearance/transport/clock.hpp"
+#include "clearance/transport/convert.hpp"
+#include "clearance/transport/error.hpp"
+#include "clearance/transport/participant.hpp"
+#include "clearance/transport/reader.hpp"
+#include "clearance/transport/service.hpp"
+#include "clearance/transport/writer.hpp"
+
+namespace ct = clearance::transport;
+namespace cs = clearance::sequencer;
+namespace msg = clearance::msg;
+
+namespace {
+
+/// A command is fresh when it answers one of the last two states: one period of slack for a
+/// command that crosses the tick of the next state.
+constexpr std::uint64_t kFreshStates = 2;
+
+int run(const ct::ServiceArgs& args) {
+  const auto deployment = clearance::config::loadDeploymentConfig(args.config);
+  const double rate = deployment.control.rate_hz;
+  if (rate > 1000.0)
+    throw clearance::config::ConfigError(deployment.path + ": control.rate_hz: " +
+                                         std::to_string(rate) + ": expected at most 1000 Hz");
+  const cs::System system(deployment);
+  const auto& model = system.model();
+  ct::Participant participant(deployment.dds, args.domain, "clearance_robot_state");
+  ct::Writer<msg::RobotDescription> description(participant);
+  ct::Writer<msg::RobotState> states(participant);
+  ct::Reader<msg::JointCommand> commands(participant);
+  ct::HealthReporter health(participant, "robot_state");
+  ct::applySchedule(deployment.services.robot_state, "clearance-robot-state");
+
+  const double dt = 1.0 / rate;
+  cs::SimulatedRobot robot(model, system.setup.referenceConfiguration(),
+                           deployment.control.max_acceleration);
+  description.write(ct::describe(system, rate));
+
+  msg::RobotState state;
+  ct::reserveToBounds(state);
+  msg::JointCommand incoming, latest;
+  ct::reserveToBounds(incoming);
+  ct::reserveToBounds(latest);
+  bool have_command = false;
+  Eigen::VectorXd v(model.nv);
+  std::uint64_t seq = 1, deadline_misses = 0, refused = 0, coasting = 0;
+  std::vector<double> latency_us;
+  latency_us.reserve(1 << 16);
+  std::vector<std::int64_t> sent(256, 0);  // stamp of state seq % 256
+  ct::CycleStats stats;
+
+  const auto publish = [&]() {
+    const std::int64_t now = ct::monotonicNs();
+    sent[seq % sent.size()] = now;
+    ct::toMessage(seq, now, robot.q(), robot.v(), state);
+    states.write(state);
+  };
+  publish();
+  ct::announceReady("robot_state");
+  ct::PeriodTimer timer(rate);
+  while (!ct::stopRequested()) {
+    if (!timer.wait()) ++deadline_misses;
+    const std::int64_t t0 = ct::monotonicNs();
+    while (commands.take(incoming)) {
+      // Latency: this receive minus the send of the state the command answers (one clock).
+      if (incoming.state_seq() + sent.size() > seq && incoming.state_seq() <= seq &&
+          latency_us.size() < latency_us.capacity())
+        latency_us.push_back(
+            static_cast<double>(t0 - sent[incoming.state_seq() % sent.size()]) * 1e-3);
+      if (!have_command || incoming.state_seq() >= latest.state_seq()) {
+        std::swap(incoming, latest);
+        have_command = true;
+      }
+    }
+    bool fresh = have_command && latest.state_seq() + kFreshStates > seq;
+    if (fresh && static_cast<Eigen::Index>(latest.v().size()) != model.nv) fresh = false;
+    if (fresh) {
+      v = Eigen::Map<const Eigen::VectorXd>(latest.v().data(), model.nv);
+      if (!v.allFinite()) fresh = false;
+    }
+    if (fresh) {
+      robot.step(v, dt);
+    } else {
+      if (have_command && latest.v().size() != static_cast<std::size_t>(model.nv)) ++refused;
+      ++coasting;
+      robot.coast(dt);
+    }
+    ++seq;
+    publish();
+    stats.add(static_cast<double>(ct::monotonicNs() - t0) * 1e-3);
+    std::string detail;
+    if (health.due() && !latency_us.empty()) {
+      std::vector<double> l = latency_us;
+      std::sort(l.begin(), l.end());
+      detail = "latency_us p50 " + std::to_string(l[l.size() / 2]) + " p99 " +
+               std::to_string(l[std::min(l.size() - 1, l.size() * 99 / 100)]) + " max " +
+               std::to_string(l.back()) + " n " + std::to_string(l.size()) + " coast " +
+               std::to_string(coasting);
+    }
+    health.tick("running", stats, deadline_misses,
+                states.incompatibleQos() + commands.incompatibleQos() +
+                    description.incompatibleQos(),
+                detail);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const ct::ServiceArgs args = ct::parseServiceArgs(argc, argv, "clearance-robot-state");
+  ct::installStopHandler();
+  try {
+    return run(args);
+  } catch (const clearance::config::ConfigError& e) {
+    std::cerr << "clearance-robot-state: " << e.what() << "\n";
+    return 2;
+  } catch (const ct::StartupError& e) {
+    std::cerr << "clearance-robot-state: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "clearance-robot-state: " << e.what() << "\n";
+    return 1;
+  }
+}
