@@ -48,6 +48,8 @@ function(clearance_system_includes target)
   endforeach()
 endfunction()
 
+# The DDS types (generated C++) come first: libs/transport links them.
+add_subdirectory(idl)
 add_subdirectory(libs)
 add_subdirectory(services)
 

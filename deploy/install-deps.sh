@@ -8,12 +8,15 @@ runtime=(
   build-essential cmake pkg-config python3
   libeigen3-dev liburdfdom-dev libtinyxml2-dev libassimp-dev libyaml-cpp-dev libqhull-dev
   nlohmann-json3-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools  # DDS; fastdds-tools: `fastdds shm clean`
   zlib1g-dev  # assimp's CMake config links /usr/lib/.../libz.so but libassimp-dev does not depend on it
 )
-# Tests, benchmarks and their oracles (KDL for kinematics, FCL for convex distances).
+# Tests, benchmarks and their oracles (KDL for kinematics, FCL for convex distances, Cyclone DDS
+# as an independent DDS peer and IDL compiler).
 testing=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libkdl-parser-dev libfcl-dev libccd-dev
+  cyclonedds-dev cyclonedds-tools
 )
 
 wanted=("${runtime[@]}")

@@ -1,0 +1,32 @@
+# cmake -DIDL_DIR=<idl folder> -DWORK_DIR=<a scratch folder> -P idlc_check.cmake
+# Runs Cyclone DDS's idlc on every IDL file into a fresh temporary folder; fails when any fails.
+find_program(IDLC idlc)
+if(NOT IDLC)
+  message("SKIPPED: idlc not found (Debian package cyclonedds-tools; deploy/install-deps.sh)")
+  return()
+endif()
+
+file(GLOB idl_files ${IDL_DIR}/*.idl)
+if(NOT idl_files)
+  message(FATAL_ERROR "no .idl file in ${IDL_DIR}")
+endif()
+
+string(RANDOM LENGTH 8 suffix)
+set(out ${WORK_DIR}/idlc-${suffix})
+file(MAKE_DIRECTORY ${out})
+set(failed)
+foreach(idl IN LISTS idl_files)
+  execute_process(COMMAND ${IDLC} -o ${out} ${idl} RESULT_VARIABLE rc OUTPUT_VARIABLE output
+                  ERROR_VARIABLE output)
+  get_filename_component(name ${idl} NAME)
+  if(rc EQUAL 0)
+    message("idlc ${name}: ok")
+  else()
+    message("idlc ${name}: FAILED (${rc})\n${output}")
+    list(APPEND failed ${name})
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${out})
+if(failed)
+  message(FATAL_ERROR "idlc refused: ${failed}")
+endif()
