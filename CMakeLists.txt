@@ -19,6 +19,9 @@ option(CLEARANCE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 # Where tests and configs look for ../shared (models, reference data) when CLEARANCE_SHARED is
 # not set in the environment.
 set(CLEARANCE_DEFAULT_SHARED "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Default shared data folder")
+# The Fast DDS QoS profile file of a deployment that names none (its dds.qos_profiles).
+set(CLEARANCE_DEFAULT_QOS_PROFILES "${CMAKE_SOURCE_DIR}/config/qos/clearance.xml" CACHE FILEPATH
+  "Default QoS profile file")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)

@@ -28,7 +28,8 @@ function(clearance_add_gtest name)
 endfunction()
 
 include(GoogleTest)
-foreach(dir idl unit/model unit/stpbv unit/distance unit/proximity unit/cli unit/control unit/sim)
+foreach(dir idl unit/config unit/model unit/stpbv unit/distance unit/proximity unit/cli unit/control
+    unit/sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -6,4 +6,5 @@ add_library(clearance::config ALIAS clearance_config)
 target_include_directories(clearance_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(clearance_config PUBLIC Eigen3::Eigen yaml-cpp PRIVATE clearance_warnings)
 # ${CLEARANCE_SHARED} in deployment files falls back to ../shared beside the checkout.
-target_compile_definitions(clearance_config PRIVATE CLEARANCE_DEFAULT_SHARED="${CLEARANCE_DEFAULT_SHARED}")
+target_compile_definitions(clearance_config PRIVATE CLEARANCE_DEFAULT_SHARED="${CLEARANCE_DEFAULT_SHARED}"
+  CLEARANCE_DEFAULT_QOS_PROFILES="${CLEARANCE_DEFAULT_QOS_PROFILES}")

@@ -250,7 +250,72 @@ void readProximity(const YamlReader& in, const YAML::Node& node, ProximityConfig
   }
 }
 
+void readDds(const YamlReader& in, const YAML::Node& node, DdsConfig& out) {
+  in.onlyKeys(node, "dds", {"domain", "qos_profiles"});
+  if (const auto d = node["domain"])
+    out.domain = static_cast<int>(in.integer(d, "dds.domain", 0, kMaxDomainId));
+  if (const auto q = node["qos_profiles"]) {
+    out.qos_profiles = in.pathValue(q, "dds.qos_profiles");
+    // Checked here rather than at participant creation so the message points at the line.
+    if (!fs::is_regular_file(out.qos_profiles))
+      in.fail(q, "dds.qos_profiles",
+              "'" + out.qos_profiles + "': no such file; expected a Fast DDS XML profile file");
+  }
+}
+
+void readService(const YamlReader& in, const YAML::Node& node, const std::string& key,
+                 ServiceConfig& out) {
+  in.onlyKeys(node, key, {"cpu", "priority"});
+  if (const auto c = node["cpu"]) out.cpu = static_cast<int>(in.integer(c, key + ".cpu", -1, 1023));
+  if (const auto p = node["priority"])
+    out.priority = static_cast<int>(in.integer(p, key + ".priority", 0, 99));
+}
+
+void readServices(const YamlReader& in, const YAML::Node& node, ServicesConfig& out) {
+  in.onlyKeys(node, "services", {"robot_state", "proximity", "controller", "sequencer"});
+  const std::pair<const char*, ServiceConfig*> services[] = {{"robot_state", &out.robot_state},
+                                                             {"proximity", &out.proximity},
+                                                             {"controller", &out.controller},
+                                                             {"sequencer", &out.sequencer}};
+  for (const auto& [name, service] : services)
+    if (const auto n = node[name]) readService(in, n, std::string("services.") + name, *service);
+}
+
+/// Parses the whole of `text` as an integer in [0, kMaxDomainId]; nullopt otherwise.
+std::optional<int> parseDomain(const std::string& text) {
+  if (text.empty() || text.size() > 3) return std::nullopt;
+  int value = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value = value * 10 + (c - '0');
+  }
+  if (value > kMaxDomainId) return std::nullopt;
+  return value;
+}
+
 }  // namespace
+
+std::string defaultQosProfilesPath() {
+  return CLEARANCE_DEFAULT_QOS_PROFILES;
+}
+
+int effectiveDomain(const DdsConfig& dds, std::optional<int> cli_domain) {
+  const std::string expected =
+      ": expected a DDS domain id, an integer in [0, " + std::to_string(kMaxDomainId) + "]";
+  if (cli_domain) {
+    if (*cli_domain < 0 || *cli_domain > kMaxDomainId)
+      throw ConfigError("--domain " + std::to_string(*cli_domain) + expected);
+    return *cli_domain;
+  }
+  if (const char* env = std::getenv("CLEARANCE_DOMAIN_ID"); env && *env) {
+    const auto value = parseDomain(env);
+    if (!value) throw ConfigError(std::string("CLEARANCE_DOMAIN_ID='") + env + "'" + expected);
+    return *value;
+  }
+  if (dds.domain < 0 || dds.domain > kMaxDomainId)
+    throw ConfigError("dds.domain " + std::to_string(dds.domain) + expected);
+  return dds.domain;
+}
 
 std::string sharedDataDirectory() {
   if (const char* env = std::getenv("CLEARANCE_SHARED"); env && *env) return env;
@@ -290,7 +355,7 @@ DeploymentConfig loadDeploymentConfig(const std::string& path) {
   if (!root.IsMap())
     in.fail(root, "(top level)", "expected a mapping with robot: and proximity: sections");
   // A misspelt section (`controler:`) must not silently fall back to the defaults.
-  in.onlyKeys(root, "", {"robot", "proximity", "control", "scenario"});
+  in.onlyKeys(root, "", {"robot", "proximity", "control", "scenario", "dds", "services"});
   DeploymentConfig config;
   config.path = path;
   if (!root["robot"]) in.fail(root, "robot", "missing section");
@@ -298,6 +363,8 @@ DeploymentConfig loadDeploymentConfig(const std::string& path) {
   if (const auto p = root["proximity"]) readProximity(in, p, config.proximity);
   if (const auto c = root["control"]) readControl(in, c, config.control);
   if (const auto s = root["scenario"]) config.scenario = in.pathValue(s, "scenario");
+  if (const auto d = root["dds"]) readDds(in, d, config.dds);
+  if (const auto s = root["services"]) readServices(in, s, config.services);
   return config;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// The deployment file (YAML): `robot:`, `proximity:`, `control:` and `scenario:`. An unknown
-// section, or an unknown key inside a known one, is refused with its name, so a typo never
-// silently falls back to a default.
+// The deployment file (YAML): `robot:`, `proximity:`, `control:`, `scenario:`, `dds:` and
+// `services:`. An unknown section, or an unknown key inside a known one, is refused with its name,
+// so a typo never silently falls back to a default.
 //
 // Paths are resolved from the file's own folder; `${CLEARANCE_SHARED}` expands to the shared data
 // folder ($CLEARANCE_SHARED, else ../shared beside the checkout), `${VAR}` to any environment
@@ -93,14 +93,44 @@ struct ControlConfig {
   double trust_radius = 1.0;
   /// Step damping (σ threshold) of the levels below the collision task; see control::LevelStack.
   double goal_damping = 0.1;
-  double max_acceleration = 20.0;   ///< q̈_max (rad/s²): the stop ramp's slope
-  int staleness_states = 3;         ///< inputs older than this many states stop the robot
-  double stop_ramp = 0.1;           ///< s; lengthened to ‖q̇_max‖∞ / q̈_max when too short
-  int max_levels = 8;               ///< levels of the stack, fixed when it is built
-  int max_rows = 64;                ///< rows of one level
+  double max_acceleration = 20.0;  ///< q̈_max (rad/s²): the stop ramp's slope
+  int staleness_states = 3;        ///< inputs older than this many states stop the robot
+  double stop_ramp = 0.1;          ///< s; lengthened to ‖q̇_max‖∞ / q̈_max when too short
+  int max_levels = 8;              ///< levels of the stack, fixed when it is built
+  int max_rows = 64;               ///< rows of one level
   double velocity_limit_scale = 1.0;  ///< of the URDF's velocity limits
   double joint_limit_margin = 0.05;   ///< activation thresholds, as a fraction of the range
   std::string transition = "task";    ///< task (eq. 7) | joint (joint-space blend) | plain
+};
+
+/// The highest DDS domain id: with the RTPS standard port mapping (7400 + 250 * domain + ...)
+/// higher ids put the UDP ports above 65535.
+constexpr int kMaxDomainId = 232;
+
+/// The QoS profile file used when a deployment names none: config/qos/clearance.xml of the
+/// source tree (CLEARANCE_DEFAULT_QOS_PROFILES at configure time, for installs elsewhere).
+std::string defaultQosProfilesPath();
+
+/// `dds:`: where the services meet. Every service of a deployment must agree on both, so they
+/// live in the one file rather than on each command line.
+struct DdsConfig {
+  int domain = 0;  ///< 0..kMaxDomainId; see effectiveDomain for the overrides
+  /// Fast DDS XML profile file (absolute). A relative `qos_profiles:` resolves from the
+  /// deployment file's folder, like every other path of the file, and must exist.
+  std::string qos_profiles = defaultQosProfilesPath();
+};
+
+/// `services.<name>:`: how a service's loop thread runs on its host.
+struct ServiceConfig {
+  int cpu = -1;      ///< core the loop thread is pinned to, 0..1023; -1: not pinned
+  int priority = 0;  ///< SCHED_FIFO priority 1..99 of the loop thread; 0: the default scheduler
+};
+
+struct ServicesConfig {
+  ServiceConfig robot_state;
+  ServiceConfig proximity;
+  ServiceConfig controller;
+  ServiceConfig sequencer;
 };
 
 struct DeploymentConfig {
@@ -109,7 +139,14 @@ struct DeploymentConfig {
   ProximityConfig proximity;
   ControlConfig control;
   std::string scenario;  ///< absolute path of the scenario file; empty when none
+  DdsConfig dds;
+  ServicesConfig services;
 };
+
+/// The domain a service joins: `cli_domain` (its --domain option) when given, else the
+/// environment variable CLEARANCE_DOMAIN_ID when set and not empty, else `dds.domain`. Throws
+/// ConfigError naming the source when the chosen value is not an integer in [0, kMaxDomainId].
+int effectiveDomain(const DdsConfig& dds, std::optional<int> cli_domain);
 
 /// Reads a deployment file. Throws ConfigError naming the file, key and value on: a missing file,
 /// malformed YAML, an unknown key in a known section, a wrong type or out-of-range value.
