@@ -29,7 +29,7 @@ endfunction()
 
 include(GoogleTest)
 foreach(dir idl unit/config unit/model unit/stpbv unit/distance unit/proximity unit/cli unit/control
-    unit/sim)
+    unit/sim unit/transport integration)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -57,6 +58,7 @@ TEST(DdsSection, DefaultsWhenAbsent) {
   const auto config = config::loadDeploymentConfig(writeDeployment(robotSection()));
   EXPECT_EQ(config.dds.domain, 0);
   EXPECT_EQ(config.dds.qos_profiles, config::defaultQosProfilesPath());
+  EXPECT_TRUE(std::filesystem::is_regular_file(config.dds.qos_profiles)) << config.dds.qos_profiles;
 }
 
 TEST(DdsSection, DomainAndProfilesRelativeToTheFile) {
