@@ -1,2 +1,5 @@
+# libs/transport over real Fast DDS (no mocks), each test on its own domain (test_domain.hpp).
+clearance_add_gtest(clearance_transport_test SOURCES transport_test.cpp LIBS clearance_transport)
+
 # The shipped QoS profile files against the topic table, as Fast DDS parses them.
 clearance_add_gtest(clearance_qos_profiles_test SOURCES qos_profiles_test.cpp LIBS fastrtps)
