@@ -17,14 +17,20 @@ void __libc_free(void* p);
 
 namespace {
 std::atomic<std::size_t> g_allocations{0};
+// A trivial thread_local of the executable: static TLS, so reading it never allocates.
+thread_local std::size_t t_allocations = 0;
 inline void count() {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
 }
 }  // namespace
 
 namespace clearance::testing {
 std::size_t allocationCount() {
   return g_allocations.load(std::memory_order_relaxed);
+}
+std::size_t threadAllocationCount() {
+  return t_allocations;
 }
 }  // namespace clearance::testing
 

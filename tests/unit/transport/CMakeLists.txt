@@ -3,3 +3,7 @@ clearance_add_gtest(clearance_transport_test SOURCES transport_test.cpp LIBS cle
 
 # The shipped QoS profile files against the topic table, as Fast DDS parses them.
 clearance_add_gtest(clearance_qos_profiles_test SOURCES qos_profiles_test.cpp LIBS fastrtps)
+
+# take() into a reserved sample allocates nothing on the calling thread.
+clearance_add_gtest(clearance_transport_alloc_test SOURCES transport_alloc_test.cpp
+  LIBS clearance_transport ALLOC_COUNTER)
