@@ -14,9 +14,10 @@ add_library(clearance_alloc_counter STATIC common/alloc_counter.cpp)
 target_include_directories(clearance_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(clearance_alloc_counter PRIVATE clearance_warnings)
 
-# clearance_add_gtest(NAME SOURCES a.cpp b.cpp LIBS lib... [ALLOC_COUNTER])
+# clearance_add_gtest(NAME SOURCES a.cpp b.cpp LIBS lib... [ALLOC_COUNTER]
+#                     [PROPERTIES prop value...])   (PROPERTIES: CTest properties of every case)
 function(clearance_add_gtest name)
-  cmake_parse_arguments(T "ALLOC_COUNTER" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "ALLOC_COUNTER" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} clearance_test_support GTest::gtest_main
     clearance_warnings)
@@ -24,7 +25,8 @@ function(clearance_add_gtest name)
     target_link_libraries(${name} PRIVATE clearance_alloc_counter)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "CLEARANCE_CLI=${CMAKE_BINARY_DIR}/services/cli/clearance")
+    PROPERTIES ENVIRONMENT "CLEARANCE_CLI=${CMAKE_BINARY_DIR}/services/cli/clearance"
+    ${T_PROPERTIES})
 endfunction()
 
 include(GoogleTest)
