@@ -11,6 +11,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# DESIGN.md: every program of the build is in build/bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(CLEARANCE_BUILD_TESTS "Build the unit and integration tests" ON)
 option(CLEARANCE_BUILD_BENCHMARKS "Build the benchmark programs (Google Benchmark)" ON)
@@ -19,6 +21,9 @@ option(CLEARANCE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 # Where tests and configs look for ../shared (models, reference data) when CLEARANCE_SHARED is
 # not set in the environment.
 set(CLEARANCE_DEFAULT_SHARED "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Default shared data folder")
+# The Fast DDS QoS profile file of a deployment that names none (its dds.qos_profiles).
+set(CLEARANCE_DEFAULT_QOS_PROFILES "${CMAKE_SOURCE_DIR}/config/qos/clearance.xml" CACHE FILEPATH
+  "Default QoS profile file")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -48,6 +53,8 @@ function(clearance_system_includes target)
   endforeach()
 endfunction()
 
+# The DDS types (generated C++) come first: libs/transport links them.
+add_subdirectory(idl)
 add_subdirectory(libs)
 add_subdirectory(services)
 

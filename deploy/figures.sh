@@ -3,7 +3,7 @@
 # writes each run's summary, time series and figures to build/figures/<scenario>-<robot>/.
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-cli=${CLEARANCE_CLI:-$root/build/services/cli/clearance}
+cli=${CLEARANCE_CLI:-$root/build/bin/clearance}
 [[ -x "$cli" ]] || { echo "figures: build first (tests/run.sh or cmake --build build)"; exit 2; }
 robots=(humanoid)
 shared=${CLEARANCE_SHARED:-$root/../shared}

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "shared_data.hpp"
+#include "test_domain.hpp"
 
 namespace clearance {
 namespace {
@@ -20,16 +21,9 @@ namespace {
 using nlohmann::json;
 constexpr double kDt = 0.005;
 
-/// (CLEARANCE_TEST_DOMAIN_BASE, default 100) + index, kept within 1..232.
-int testDomain(int index) {
-  const char* base = std::getenv("CLEARANCE_TEST_DOMAIN_BASE");
-  const int b = base ? std::atoi(base) : 100;
-  return 1 + (b + index - 1) % 232;
-}
-
 std::string environmentFor(int domain) {
   return "CLEARANCE_DOMAIN_ID=" + std::to_string(domain) +
-         " CLEARANCE_QOS_PROFILES=" + testing::sourceDir() + "/config/qos/test.xml ";
+         " CLEARANCE_QOS_PROFILES=" + testing::testQosProfiles() + " ";
 }
 
 std::vector<std::map<std::string, std::string>> readCsv(const std::string& path) {
@@ -61,7 +55,7 @@ TEST_F(Launch, BallScenarioAsFourProcessesFollowsTheInProcessRun) {
   const std::string deployment = testing::sourceDir() + "/config/deployments/humanoid.yaml";
   const std::string scenario = testing::sourceDir() + "/config/scenarios/ball_obstacle.yaml";
   const std::string out = testing::makeTempDir("launch-ball");
-  const auto run = testing::runCommand(environmentFor(testDomain(1)) + testing::cliPath() +
+  const auto run = testing::runCommand(environmentFor(testing::testDomain(30)) + testing::cliPath() +
                                        " launch --config " + deployment + " --scenario " +
                                        scenario + " --record " + out + " --timeout 120",
                                        true);
