@@ -67,7 +67,7 @@ int runLaunch(const std::vector<std::string>& argv) {
       break;
     }
     if (recorder) {
-      recorder->poll();
+      recorder->poll();  // waits for the next frame
       if (recorder->scenarioDone()) break;
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -52,6 +53,8 @@ struct Recorder::Impl {
   };
 
   void poll() {
+    // Woken by each proximity frame (200 Hz), so the recorder never spins a core.
+    frames.waitForData(std::chrono::milliseconds(20));
     while (frames.take(frame)) {
       const std::uint64_t s = frame.state_seq();
       double min_d = std::numeric_limits<double>::infinity();
@@ -197,7 +200,7 @@ struct Recorder::Impl {
     for (const auto& [n, count] : lag_histogram)
       lag[std::to_string(n)] = count;
     out["proximity_lag_histogram"] = lag;
-    // robot-state's health detail: "latency_us p50 X p99 Y max Z n N coast C".
+    // robot-state's health detail: "p50 X p99 Y max Z n N coast C" (µs, state -> command).
     std::istringstream d(latency_detail);
     json latency = json::object();
     for (std::string key; d >> key;) {

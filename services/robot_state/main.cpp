@@ -3,6 +3,7 @@
 // simulated robot (DESIGN.md's default; a hardware bridge replaces this process behind the same
 // topics). Without a fresh command the robot coasts to rest at q̈_max, never jumps.
 #include <algorithm>
+#include <atomic>
 #include <iostream>
 #include <vector>
 
@@ -38,7 +39,11 @@ int run(const ct::ServiceArgs& args) {
   ct::Participant participant(deployment.dds, args.domain, "clearance_robot_state");
   ct::Writer<msg::RobotDescription> description(participant);
   ct::Writer<msg::RobotState> states(participant);
-  ct::Reader<msg::JointCommand> commands(participant);
+  // Latency is measured at arrival, not at the next tick: Fast DDS's reception thread stamps each
+  // command as it lands (an atomic store, nothing else), and the tick takes it.
+  std::atomic<std::int64_t> arrival_ns{0};
+  ct::Reader<msg::JointCommand> commands(
+      participant, [&arrival_ns] { arrival_ns.store(ct::monotonicNs(), std::memory_order_release); });
   ct::HealthReporter health(participant, "robot_state");
   ct::applySchedule(deployment.services.robot_state, "clearance-robot-state");
 
@@ -72,17 +77,20 @@ int run(const ct::ServiceArgs& args) {
   while (!ct::stopRequested()) {
     if (!timer.wait()) ++deadline_misses;
     const std::int64_t t0 = ct::monotonicNs();
+    bool took = false;
     while (commands.take(incoming)) {
-      // Latency: this receive minus the send of the state the command answers (one clock).
-      if (incoming.state_seq() + sent.size() > seq && incoming.state_seq() <= seq &&
-          latency_us.size() < latency_us.capacity())
-        latency_us.push_back(
-            static_cast<double>(t0 - sent[incoming.state_seq() % sent.size()]) * 1e-3);
+      took = true;
       if (!have_command || incoming.state_seq() >= latest.state_seq()) {
         std::swap(incoming, latest);
         have_command = true;
       }
     }
+    // Latency: the newest command's arrival minus the send of the state it answers (one clock).
+    if (took && latest.state_seq() + sent.size() > seq && latest.state_seq() <= seq &&
+        latency_us.size() < latency_us.capacity())
+      latency_us.push_back(static_cast<double>(arrival_ns.load(std::memory_order_acquire) -
+                                               sent[latest.state_seq() % sent.size()]) *
+                           1e-3);
     bool fresh = have_command && latest.state_seq() + kFreshStates > seq;
     if (fresh && static_cast<Eigen::Index>(latest.v().size()) != model.nv) fresh = false;
     if (fresh) {
@@ -103,7 +111,7 @@ int run(const ct::ServiceArgs& args) {
     if (health.due() && !latency_us.empty()) {
       std::vector<double> l = latency_us;
       std::sort(l.begin(), l.end());
-      detail = "latency_us p50 " + std::to_string(l[l.size() / 2]) + " p99 " +
+      detail = "p50 " + std::to_string(l[l.size() / 2]) + " p99 " +
                std::to_string(l[std::min(l.size() - 1, l.size() * 99 / 100)]) + " max " +
                std::to_string(l.back()) + " n " + std::to_string(l.size()) + " coast " +
                std::to_string(coasting);
