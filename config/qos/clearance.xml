@@ -7,6 +7,9 @@
   The topic table of DESIGN.md ("DDS interface") is the contract these profiles implement.
   Data sharing is OFF on every endpoint: samples travel over the transports (shared memory on one
   host, UDP otherwise), so that a late or crashed peer never holds another process's history.
+  The writers a loop calls every cycle (robot_state, proximity, joint_command, controller_status)
+  publish ASYNCHRONOUSLY: Fast DDS's own thread sends, so write() neither blocks on a send nor
+  allocates on the loop's thread (synchronous sends over shared memory allocate there).
   config/qos/test.xml has the same endpoint profiles and a loopback-only participant for the
   tests; tests/unit/transport/qos_profiles_test.cpp checks both files against the topic table.
 -->
@@ -49,6 +52,7 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
@@ -72,6 +76,7 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
@@ -95,6 +100,7 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>15000000</nanosec></period></deadline>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
@@ -192,6 +198,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>

@@ -131,6 +131,8 @@ TEST(TransportTwoProcesses, EveryStateIsEchoedWithItsSeq) {
     std::printf("100 states echoed, %d sent again; write(): %zu allocations\n", resent,
                 write_allocations);
     EXPECT_LE(resent, 5);
+    // The profile publishes robot_state asynchronously: the send leaves this thread alone.
+    EXPECT_EQ(write_allocations, 0u);
     EXPECT_EQ(states.incompatibleQos(), 0u);
     EXPECT_EQ(commands.incompatibleQos(), 0u);
   }

@@ -25,16 +25,24 @@ struct TopicQos {
   std::int32_t depth;
   std::uint32_t deadline_ns;   // 0: none
   std::int32_t max_instances;  // 0: Fast DDS's default
+  bool asynchronous;           // the writer: a loop writes it every cycle
 };
 
 // 15 ms = 3 periods of the 200 Hz loop.
+// clang-format off
 constexpr TopicQos kTable[] = {
-    {"robot_description", true, true, 1, 0, 0},  {"robot_state", false, false, 1, 15000000, 0},
-    {"proximity", false, false, 1, 15000000, 0}, {"joint_command", false, false, 1, 15000000, 0},
-    {"obstacles", true, true, 1, 0, 4096},       {"task_command", true, false, 32, 0, 0},
-    {"sequencer_command", true, false, 8, 0, 0}, {"controller_status", true, false, 8, 0, 0},
-    {"health", false, false, 1, 0, 0},
+    // name                 reliable  transient  depth  deadline  instances  asynchronous
+    {"robot_description",   true,     true,      1,     0,        0,         false},
+    {"robot_state",         false,    false,     1,     15000000, 0,         true},
+    {"proximity",           false,    false,     1,     15000000, 0,         true},
+    {"joint_command",       false,    false,     1,     15000000, 0,         true},
+    {"obstacles",           true,     true,      1,     0,        4096,      false},
+    {"task_command",        true,     false,     32,    0,        0,         false},
+    {"sequencer_command",   true,     false,     8,     0,        0,         false},
+    {"controller_status",   true,     false,     8,     0,        0,         true},
+    {"health",              false,    false,     1,     0,        0,         false},
 };
+// clang-format on
 
 template <class Qos, class Topic>
 void expectTable(const TopicQos& t, const Qos& qos, const Topic& topic, const std::string& what) {
@@ -73,6 +81,9 @@ void expectEndpointsFollowTheTable(const std::string& file) {
         xml::XMLP_ret::XML_OK)
         << file << ": " << t.name << "_writer";
     expectTable(t, writer.qos, writer.topic, file + ": " + t.name + "_writer");
+    EXPECT_EQ(writer.qos.m_publishMode.kind,
+              t.asynchronous ? dds::ASYNCHRONOUS_PUBLISH_MODE : dds::SYNCHRONOUS_PUBLISH_MODE)
+        << file << ": " << t.name << "_writer";
     eprosima::fastrtps::SubscriberAttributes reader;
     ASSERT_EQ(
         xml::XMLProfileManager::fillSubscriberAttributes(std::string(t.name) + "_reader", reader),

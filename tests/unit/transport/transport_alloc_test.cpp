@@ -1,10 +1,10 @@
 // The real-time side of the transport: taking a RobotState or a JointCommand into a sample
-// reserved to its bounds allocates nothing on the calling thread (Fast DDS's own threads may).
+// reserved to its bounds, and writing one (asynchronous publish mode of the profiles), allocate
+// nothing on the calling thread (Fast DDS's own threads may).
 
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdio>
 
 #include "alloc_counter.hpp"
 #include "clearance/transport/participant.hpp"
@@ -65,16 +65,16 @@ std::pair<std::size_t, std::size_t> allocationsOfTakeAndWrite(int domain_index, 
   return {take_allocations, write_allocations};
 }
 
-TEST(TransportAllocations, TakingARobotStateAllocatesNothing) {
+TEST(TransportAllocations, RobotStateTakeAndWriteAllocateNothing) {
   const auto [take, write] = allocationsOfTakeAndWrite<msg::RobotState>(11, 50);
   EXPECT_EQ(take, 0u);
-  std::printf("write(): %zu allocations in 50 RobotStates\n", write);
+  EXPECT_EQ(write, 0u);
 }
 
-TEST(TransportAllocations, TakingAJointCommandAllocatesNothing) {
+TEST(TransportAllocations, JointCommandTakeAndWriteAllocateNothing) {
   const auto [take, write] = allocationsOfTakeAndWrite<msg::JointCommand>(12, 50);
   EXPECT_EQ(take, 0u);
-  std::printf("write(): %zu allocations in 50 JointCommands\n", write);
+  EXPECT_EQ(write, 0u);
 }
 
 }  // namespace

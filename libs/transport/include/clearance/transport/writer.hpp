@@ -10,7 +10,11 @@
 namespace clearance::transport {
 
 /// Publishes Msg on its topic (TopicTraits<Msg>) with a writer profile of the participant's file.
-/// write() never throws: the real-time loops call it.
+/// write() never throws: the real-time loops call it. With an ASYNCHRONOUS publish mode in the
+/// profile (the cyclic topics' writers) Fast DDS's own thread sends and write() allocates nothing
+/// on the caller's thread (tested). A SYNCHRONOUS writer sends from the caller's thread and
+/// allocates there: about 3 blocks per RobotState over shared memory to another process
+/// (SharedMemTransport::copy_to_shared_buffer), 1 to a reader of the same process.
 template <class Msg>
 class Writer {
  public:
