@@ -15,7 +15,7 @@ namespace clearance::testing {
 ///   20-29  tests/integration (transport_echo_test.cpp)
 /// The domain is $CLEARANCE_TEST_DOMAIN_BASE (default 100; another base moves a whole run, e.g.
 /// two checkouts testing on one host) + `index`, wrapped into 1..232 (232: the highest domain
-/// whose ports fit the RTPS port mapping; 0 stays for real deployments).
+/// whose ports fit the RTPS port mapping; 0 stays for real deployments). `index` >= 1.
 inline int testDomain(int index) {
   int base = 100;
   if (const char* env = std::getenv("CLEARANCE_TEST_DOMAIN_BASE"); env && *env) {
