@@ -60,3 +60,11 @@ control:
   stop_ramp: 0.1              # s
   velocity_limit_scale: 0.33    # of the URDF limits: the fastest joint can stop within the ramp
 scenario: ../scenarios/distance_head_gripper.yaml
+dds:
+  domain: 0                       # CLEARANCE_DOMAIN_ID or --domain override it
+  qos_profiles: ../qos/clearance.xml
+services:                         # loop threads (and their DDS threads): SCHED_FIFO priority, CPU
+  robot_state: {priority: 80}     # a refused priority or pin is a warning, not a failure
+  controller: {priority: 70}
+  proximity: {priority: 60}
+  sequencer: {priority: 0}

@@ -210,6 +210,7 @@ struct Recorder::Impl {
       if (key == "p99") latency["p99"] = std::stod(value);
       if (key == "max") latency["max"] = std::stod(value);
       if (key == "n") latency["samples"] = std::stoll(value);
+      if (key == "coast") out["coasted_states"] = std::stoll(value);  // no fresh command
     }
     out["latency_us"] = latency;
     long long misses = 0, incompatible = 0;

@@ -44,6 +44,8 @@ int run(const ct::ServiceArgs& args) {
   cc::Controller controller(model, system.controller_settings, system.layout.capacity());
   cs::StackEditor editor(system, controller);
 
+  // Before the participant: Fast DDS's threads (reception, asynchronous send) inherit it.
+  ct::applySchedule(deployment.services.controller, "clearance-controller");
   ct::Participant participant(deployment.dds, args.domain, "clearance_controller");
   ct::Reader<msg::RobotState> states(participant);
   ct::Reader<msg::ProximityFrame> frames(participant);
@@ -51,7 +53,6 @@ int run(const ct::ServiceArgs& args) {
   ct::Writer<msg::JointCommand> command_writer(participant);
   ct::Writer<msg::ControllerStatus> status_writer(participant);
   ct::HealthReporter health(participant, "controller");
-  ct::applySchedule(deployment.services.controller, "clearance-controller");
 
   const double rate = deployment.control.rate_hz;
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));

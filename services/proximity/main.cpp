@@ -84,13 +84,14 @@ int run(const ct::ServiceArgs& args) {
   const auto deployment = clearance::config::loadDeploymentConfig(args.config);
   cs::System system(deployment);
   const auto& model = system.model();
+  // Before the participant: Fast DDS's threads (reception, asynchronous send) inherit it.
+  ct::applySchedule(deployment.services.proximity, "clearance-proximity");
   ct::Participant participant(deployment.dds, args.domain, "clearance_proximity");
   ct::Reader<msg::RobotState> states(participant);
   ct::Reader<msg::Obstacle> obstacles(participant);
   ct::Reader<msg::ControllerStatus> controller(participant);
   ct::Writer<msg::ProximityFrame> frames(participant);
   ct::HealthReporter health(participant, "proximity");
-  ct::applySchedule(deployment.services.proximity, "clearance-proximity");
 
   World world(system);
   cp::ProximityData data(*system.setup.proximity);

@@ -36,6 +36,8 @@ int run(const ct::ServiceArgs& args) {
                                          std::to_string(rate) + ": expected at most 1000 Hz");
   const cs::System system(deployment);
   const auto& model = system.model();
+  // Before the participant: Fast DDS's threads (reception, asynchronous send) inherit it.
+  ct::applySchedule(deployment.services.robot_state, "clearance-robot-state");
   ct::Participant participant(deployment.dds, args.domain, "clearance_robot_state");
   ct::Writer<msg::RobotDescription> description(participant);
   ct::Writer<msg::RobotState> states(participant);
@@ -45,7 +47,6 @@ int run(const ct::ServiceArgs& args) {
   ct::Reader<msg::JointCommand> commands(
       participant, [&arrival_ns] { arrival_ns.store(ct::monotonicNs(), std::memory_order_release); });
   ct::HealthReporter health(participant, "robot_state");
-  ct::applySchedule(deployment.services.robot_state, "clearance-robot-state");
 
   const double dt = 1.0 / rate;
   cs::SimulatedRobot robot(model, system.setup.referenceConfiguration(),

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "clearance/config/error.hpp"
@@ -79,18 +80,23 @@ int run(const ct::ServiceArgs& args) {
                                          "scenario: section)");
   const cs::Scenario scenario = cs::loadScenario(path, system);
   cs::ScenarioRunner runner(scenario);
+  bool needs_frames = false;
+  for (const cs::Step& step : scenario.steps)
+    needs_frames = needs_frames || step.when.kind == cs::Condition::Kind::DistanceBelow;
 
+  // Before the participant: Fast DDS's threads (reception, asynchronous send) inherit it.
+  ct::applySchedule(deployment.services.sequencer, "clearance-sequencer");
   ct::Participant participant(deployment.dds, args.domain, "clearance_sequencer");
   ct::Reader<msg::RobotState> states(participant);
   ct::Reader<msg::ControllerStatus> statuses(participant);
-  ct::Reader<msg::ProximityFrame> frames(participant);
+  std::optional<ct::Reader<msg::ProximityFrame>> frames;  // only for distance_below conditions
+  if (needs_frames) frames.emplace(participant);
   ct::Reader<msg::SequencerCommand> sequencer_commands(participant);
   ct::Reader<msg::Health> healths(participant);
   ct::Reader<msg::Obstacle> world_in(participant);
   ct::Writer<msg::TaskCommand> task_writer(participant);
   ct::Writer<msg::Obstacle> world_out(participant);
   ct::HealthReporter health(participant, "sequencer");
-  ct::applySchedule(deployment.services.sequencer, "clearance-sequencer");
 
   const double dt = 1.0 / deployment.control.rate_hz;
   msg::RobotState state;
@@ -215,8 +221,10 @@ int run(const ct::ServiceArgs& args) {
     }
     while (statuses.take(status))
       have_status = true;
-    while (frames.take(frame)) {
-    }
+    // Frames only matter to distance_below conditions; the others never deserialise them.
+    if (frames)
+      while (frames->take(frame)) {
+      }
     if (got_state) {
       while (states.take(state))
         have_state = true;
