@@ -12,9 +12,9 @@ domain_args=()
 if [[ "${1:-}" == "--domain" ]]; then domain_args=(--domain "$2"); fi
 
 "$root/deploy/install-deps.sh" --runtime-only
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCLEARANCE_BUILD_TESTS=OFF \
-  -DCLEARANCE_BUILD_BENCHMARKS=OFF > /dev/null
-cmake --build "$build" -j "${JOBS:-2}"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$build" -j "${JOBS:-2}" --target clearance clearance-robot-state clearance-proximity \
+  clearance-controller clearance-sequencer
 bin=$build/bin
 config=$root/config/deployments/humanoid.yaml
 rm -rf "$out" && mkdir -p "$out"
@@ -25,31 +25,19 @@ echo "demo: launching the four services (logs in $out/logs)"
 launch=$!
 trap 'kill -TERM $launch 2>/dev/null || true; wait $launch 2>/dev/null || true' INT TERM
 
-# Progress: the controller's status once a second, until the hand is held back by the ball.
+# Wait until the four answer, then, mid-run and from this separate process, lift the ball 5 cm
+# where the sequencer placed it (in the hand's path; its pose is on the obstacle topic).
 for _ in $(seq 1 60); do
-  if status=$("$bin/clearance" echo controller_status --config "$config" --count 1 --timeout 2 \
-      "${domain_args[@]}" 2> /dev/null); then
-    python3 - "$status" <<'PY'
-import json, sys
-s = json.loads(sys.argv[1])
-tasks = ", ".join(f"{t['name']} {t['error']:.3f}" for t in s["tasks"])
-print(f"demo: state {s['state_seq']}  safety {s['safety']}  min distance {s['min_distance']:.3f} m  [{tasks}]")
-PY
-    reach=$(python3 -c 'import json,sys; s=json.loads(sys.argv[1]); print(any(t["name"]=="reach" for t in s["tasks"]))' "$status")
-    [[ "$reach" == "True" ]] && break
-  fi
+  "$bin/clearance" status --config "$config" --timeout 3 "${domain_args[@]}" > /dev/null 2>&1 && break
   kill -0 $launch 2> /dev/null || break
-  sleep 1
 done
-
-# Mid-run, from this separate process: lift the ball 5 cm where it is (the sequencer placed it
-# in the hand's path; its pose is on the obstacle topic).
 if pose=$("$bin/clearance" echo obstacles --config "$config" --count 1 --timeout 5 "${domain_args[@]}" 2> /dev/null); then
-  moved=$(python3 -c 'import json,sys; o=json.loads(sys.argv[1]); p=o["pose"]; print(f"{p[0]},{p[1]},{p[2]+0.05}")' "$pose")
+  moved=$(python3 -c 'import json,sys; o=json.loads(sys.argv[1]); p=o["pose"]; print(f"{p[0]:.3f},{p[1]:.3f},{p[2]+0.05:.3f}")' "$pose")
   "$bin/clearance" pub obstacle move --config "$config" --name ball --radius 0.125 --position "$moved" \
-    "${domain_args[@]}" && echo "demo: moved the ball to $moved from another process"
+    --activation 0.1 "${domain_args[@]}" && echo "demo: moved the ball to $moved from another process"
 fi
-
+# Progress: the sequencer's steps as they fire.
+tail -n +1 -f "$out/logs/sequencer.log" --pid=$launch 2> /dev/null | grep --line-buffered "step\|done" | sed 's/^/demo: /' &
 wait $launch && code=0 || code=$?
 trap - INT TERM
 python3 - "$out/summary.json" <<'PY'

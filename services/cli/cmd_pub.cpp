@@ -39,7 +39,10 @@ bool deliver(ct::Writer<Msg>& writer, const Msg& m, double timeout_s, const char
   const auto timeout = std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000));
   if (!writer.waitForMatch(1, timeout)) {
     std::cerr << "pub: no reader of " << writer.topic() << " within " << timeout_s << " s ("
-              << what << " not running?)\n";
+              << what << " not running?";
+    if (writer.incompatibleQos() > 0)
+      std::cerr << "; " << writer.incompatibleQos() << " readers with incompatible QoS";
+    std::cerr << ")\n";
     return false;
   }
   writer.write(m);

@@ -68,6 +68,9 @@ void Launcher::spawn(Proc& p) {
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, p.log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  // The launcher's own DDS participant (the recorder) has sockets open: a service that inherited
+  // them held the recorder's ports, and no participant that joined later discovered anyone.
+  posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
   const int rc = posix_spawn(&p.pid, path.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
