@@ -3,6 +3,7 @@
 // simulated robot (DESIGN.md's default; a hardware bridge replaces this process behind the same
 // topics). Without a fresh command the robot coasts to rest at q̈_max, never jumps.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <iostream>
 #include <vector>
@@ -27,6 +28,36 @@ namespace {
 /// A command is fresh when it answers one of the last two states: one period of slack for a
 /// command that crosses the tick of the next state.
 constexpr std::uint64_t kFreshStates = 2;
+
+/// Latencies of the whole run in 10 µs bins up to 100 ms: no allocation and no sort in the loop
+/// (a sort of every sample once a second cost 1 kHz runs a deadline each second).
+class LatencyHistogram {
+ public:
+  void add(double us) {
+    const auto bin = static_cast<std::size_t>(std::max(0.0, us) / kBinUs);
+    ++bins_[std::min(bin, bins_.size() - 1)];
+    ++count_;
+    max_ = std::max(max_, us);
+  }
+  std::uint64_t count() const { return count_; }
+  double max() const { return max_; }
+  /// The upper edge of the bin holding quantile q.
+  double quantile(double q) const {
+    const auto target = static_cast<std::uint64_t>(q * static_cast<double>(count_));
+    std::uint64_t seen = 0;
+    for (std::size_t i = 0; i < bins_.size(); ++i) {
+      seen += bins_[i];
+      if (seen > target) return static_cast<double>(i + 1) * kBinUs;
+    }
+    return max_;
+  }
+
+ private:
+  static constexpr double kBinUs = 10.0;
+  std::array<std::uint64_t, 10000> bins_{};
+  std::uint64_t count_ = 0;
+  double max_ = 0.0;
+};
 
 int run(const ct::ServiceArgs& args) {
   const auto deployment = clearance::config::loadDeploymentConfig(args.config);
@@ -61,8 +92,7 @@ int run(const ct::ServiceArgs& args) {
   bool have_command = false;
   Eigen::VectorXd v(model.nv);
   std::uint64_t seq = 1, deadline_misses = 0, refused = 0, coasting = 0;
-  std::vector<double> latency_us;
-  latency_us.reserve(1 << 16);
+  LatencyHistogram latency;
   std::vector<std::int64_t> sent(256, 0);  // stamp of state seq % 256
   ct::CycleStats stats;
 
@@ -87,11 +117,10 @@ int run(const ct::ServiceArgs& args) {
       }
     }
     // Latency: the newest command's arrival minus the send of the state it answers (one clock).
-    if (took && latest.state_seq() + sent.size() > seq && latest.state_seq() <= seq &&
-        latency_us.size() < latency_us.capacity())
-      latency_us.push_back(static_cast<double>(arrival_ns.load(std::memory_order_acquire) -
-                                               sent[latest.state_seq() % sent.size()]) *
-                           1e-3);
+    if (took && latest.state_seq() + sent.size() > seq && latest.state_seq() <= seq)
+      latency.add(static_cast<double>(arrival_ns.load(std::memory_order_acquire) -
+                                      sent[latest.state_seq() % sent.size()]) *
+                  1e-3);
     bool fresh = have_command && latest.state_seq() + kFreshStates > seq;
     if (fresh && static_cast<Eigen::Index>(latest.v().size()) != model.nv) fresh = false;
     if (fresh) {
@@ -109,14 +138,10 @@ int run(const ct::ServiceArgs& args) {
     publish();
     stats.add(static_cast<double>(ct::monotonicNs() - t0) * 1e-3);
     std::string detail;
-    if (health.due() && !latency_us.empty()) {
-      std::vector<double> l = latency_us;
-      std::sort(l.begin(), l.end());
-      detail = "p50 " + std::to_string(l[l.size() / 2]) + " p99 " +
-               std::to_string(l[std::min(l.size() - 1, l.size() * 99 / 100)]) + " max " +
-               std::to_string(l.back()) + " n " + std::to_string(l.size()) + " coast " +
-               std::to_string(coasting);
-    }
+    if (health.due() && latency.count() > 0)
+      detail = "p50 " + std::to_string(latency.quantile(0.5)) + " p99 " +
+               std::to_string(latency.quantile(0.99)) + " max " + std::to_string(latency.max()) +
+               " n " + std::to_string(latency.count()) + " coast " + std::to_string(coasting);
     health.tick("running", stats, deadline_misses,
                 states.incompatibleQos() + commands.incompatibleQos() +
                     description.incompatibleQos(),
