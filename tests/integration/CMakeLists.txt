@@ -16,3 +16,13 @@ clearance_add_gtest(clearance_launch_test SOURCES launch_test.cpp LIBS nlohmann_
   PROPERTIES RUN_SERIAL TRUE)
 add_dependencies(clearance_launch_test clearance clearance-robot-state clearance-proximity
   clearance-controller clearance-sequencer)
+
+# The services as child processes of the test (service_harness.hpp): task commands, the
+# obstacle world, faults (kill -9).
+foreach(_t task_command obstacle_world fault)
+  clearance_add_gtest(clearance_${_t}_test SOURCES ${_t}_test.cpp LIBS nlohmann_json::nlohmann_json
+    PROPERTIES RUN_SERIAL TRUE)
+  target_compile_definitions(clearance_${_t}_test PRIVATE CLEARANCE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(clearance_${_t}_test clearance clearance-robot-state clearance-proximity
+    clearance-controller clearance-sequencer)
+endforeach()
