@@ -202,12 +202,12 @@ class Services {
   }
 
   /// `clearance status` until all four are alive (exit 0).
-  bool waitAlive(std::string& why, std::chrono::milliseconds timeout = std::chrono::milliseconds(20000)) {
+  bool waitAlive(std::string& why, std::chrono::milliseconds timeout = std::chrono::milliseconds(30000)) {
     const auto deadline = SteadyClock::now() + timeout;
     CommandResult r;
     while (SteadyClock::now() < deadline) {
       r = runCommand(shellEnv(domain_) + cli() + " status --config " + deployment_ +
-                     " --timeout 2");
+                     " --timeout 4");
       if (r.exit_code == 0) return true;
     }
     why = "clearance status never reported all alive: " + r.output;

@@ -1,0 +1,241 @@
+// Real faults in the distributed run: a service killed with SIGKILL, no clean exit.
+//  - the controller dies while the hand moves: robot-state coasts to rest, each state's velocity
+//    at most q̈_max·dt from the previous one, never NaN; Fast DDS's shared memory the dead
+//    process left is cleaned by `fastdds shm clean`.
+//  - robot-state dies: the controller's status reports no_state within 3 of its periods (+1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "service_harness.hpp"
+
+namespace clearance {
+namespace {
+
+using nlohmann::json;
+using testing::Services;
+
+constexpr double kDt = 0.005;             // humanoid.yaml: control.rate_hz 200
+constexpr double kMaxAcceleration = 20.0;  // control.max_acceleration
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             testing::SteadyClock::now().time_since_epoch())
+      .count();
+}
+
+class Faults : public ::testing::Test {
+ protected:
+  void SetUp() override { shm_before_ = testing::fastddsShmNames(); }
+  void TearDown() override { testing::runCommand("fastdds shm clean"); }
+
+  /// After every process of the test ended and `fastdds shm clean` ran: what is left of the
+  /// test. A file is the test's when it is new since SetUp and no live process maps it (the
+  /// host may run other DDS processes meanwhile). Fast DDS 2.9 leaves one kind behind: a port
+  /// the killed process had opened to send to (its peers' listening ports) keeps the dead
+  /// sender's reference, so its owner's clean exit does not unlink it, and without its _el lock
+  /// file `fastdds shm clean` never finds it. Those, and only those, are tolerated (and printed).
+  void expectShmCleaned(const std::set<std::string>& victim_mapped) {
+    testing::runCommand("fastdds shm clean");
+    std::set<std::string> live;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+      const std::string pid = e.path().filename().string();
+      if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      for (const auto& f : testing::mappedShmFiles(std::stoi(pid)))
+        live.insert(f);
+    }
+    int tolerated = 0;
+    for (const std::string& f : testing::fastddsShmNames()) {
+      if (shm_before_.count(f) || live.count(f)) continue;
+      std::string port = f;
+      if (port.rfind("sem.", 0) == 0) port = port.substr(4, port.size() - 4 - 6);  // _mutex
+      const bool leaked_port = port.rfind("fastrtps_port", 0) == 0 && victim_mapped.count(port) &&
+                               !std::filesystem::exists("/dev/shm/" + port + "_el");
+      if (leaked_port) {
+        ++tolerated;
+        std::cout << "[ shm ] left by Fast DDS after the kill (no _el lock): " << f << "\n";
+      } else {
+        ADD_FAILURE() << "/dev/shm/" << f << " is left after `fastdds shm clean`";
+      }
+    }
+    std::cout << "[ shm ] " << tolerated << " port files the kill left, none else\n";
+  }
+
+  std::set<std::string> shm_before_;
+};
+
+/// Waits until `log` holds at least `lines` lines.
+bool waitLines(const std::string& log, int lines, std::chrono::milliseconds timeout) {
+  const auto deadline = testing::SteadyClock::now() + timeout;
+  while (testing::SteadyClock::now() < deadline) {
+    const std::string text = testing::readFile(log);
+    if (std::count(text.begin(), text.end(), '\n') >= lines) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+double maxAbs(const json& v) {
+  double m = 0;
+  for (const auto& x : v)
+    m = std::max(m, std::abs(x.get<double>()));
+  return m;
+}
+
+TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
+  const int domain = testing::testDomain(33);
+  const std::string deployment = testing::sourceDir() + "/config/deployments/humanoid.yaml";
+  const std::string dir = testing::makeTempDir("fault-controller");
+  std::set<std::string> victim_mapped;
+  {
+    Services services(domain, deployment, testing::writeHoldScenario(dir), dir);
+    std::string why;
+    ASSERT_TRUE(services.startAll(why)) << why;
+    ASSERT_TRUE(services.waitAlive(why)) << why;
+    const std::string env = testing::shellEnv(domain), cli = testing::cli();
+
+    testing::Child watch;
+    const std::string log = dir + "/states.jsonl";
+    ASSERT_TRUE(watch.start({cli, "echo", "robot_state", "--config", deployment, "--timeout", "6"},
+                            domain, log));
+    ASSERT_TRUE(waitLines(log, 1, std::chrono::seconds(5))) << "no robot_state";
+    // The right hand moves: a reach 25 cm forward and 10 cm up.
+    const auto reach = testing::runCommand(
+        env + cli + " pub task push --config " + deployment +
+            " --spec '{\"name\":\"reach\",\"type\":\"position\",\"frame\":\"right_gripper\","
+            "\"level\":2,\"gain\":2.0,\"target\":{\"offset\":[0.25,0,0.1]}}'",
+        true);
+    ASSERT_EQ(reach.exit_code, 0) << reach.output;
+    // Moving: a state with some joint above 0.1 rad/s (polled).
+    bool moving = false;
+    for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(2);
+         !moving && testing::SteadyClock::now() < deadline;) {
+      const auto lines = testing::jsonLines(testing::readFile(log));
+      if (!lines.empty() && maxAbs(lines.back()["v"]) > 0.1) moving = true;
+      else std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_TRUE(moving) << "the robot never moved";
+    victim_mapped = testing::mappedShmFiles(services.pid("controller"));
+    const std::int64_t kill_ns = nowNs();
+    services.kill9("controller");
+    // One second of states after the kill.
+    ASSERT_TRUE(waitLines(log, static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 200,
+                          std::chrono::seconds(3)));
+    watch.stop();
+
+    const auto states = testing::jsonLines(testing::readFile(log));
+    const double bound = kMaxAcceleration * kDt + 1e-9;
+    double worst = 0, peak = 0;
+    int steps = 0, after = 0;
+    const json* previous = nullptr;
+    const json* last = nullptr;
+    for (const auto& s : states) {
+      if (s["stamp_ns"].get<std::int64_t>() < kill_ns) {
+        previous = &s;
+        continue;
+      }
+      ++after;
+      for (const auto& x : s["v"])
+        ASSERT_TRUE(x.is_number() && std::isfinite(x.get<double>())) << "NaN in " << s.dump();
+      // Compare consecutive states only (best effort: the echo may miss one).
+      if (previous && s["seq"].get<std::uint64_t>() == (*previous)["seq"].get<std::uint64_t>() + 1) {
+        ++steps;
+        for (std::size_t i = 0; i < s["v"].size(); ++i)
+          worst = std::max(worst, std::abs(s["v"][i].get<double>() - (*previous)["v"][i].get<double>()));
+      }
+      if (!last) peak = maxAbs(s["v"]);
+      previous = &s;
+      last = &s;
+    }
+    std::cout << "[ fault ] " << after << " states after the kill, " << steps
+              << " consecutive steps, |v| at the kill " << peak << " rad/s, worst step " << worst
+              << " (bound " << bound << ")\n";
+    ASSERT_NE(last, nullptr);
+    EXPECT_GT(after, 150);
+    EXPECT_GT(steps, 100);
+    EXPECT_GT(peak, 0.1);
+    EXPECT_LE(worst, bound);
+    EXPECT_EQ(maxAbs((*last)["v"]), 0.0) << "not at rest a second after the kill: " << last->dump();
+    std::string dead;
+    services.allRunning(dead);
+    EXPECT_EQ(dead, "controller ");
+  }
+  // The services stopped; the dead controller's segments are what `fastdds shm clean` removes.
+  expectShmCleaned(victim_mapped);
+}
+
+TEST_F(Faults, RobotStateKilledControllerReportsNoStateWithinThreePeriods) {
+  const int domain = testing::testDomain(34);
+  const std::string deployment = testing::sourceDir() + "/config/deployments/humanoid.yaml";
+  const std::string dir = testing::makeTempDir("fault-robot-state");
+  std::set<std::string> victim_mapped;
+  {
+    Services services(domain, deployment, testing::writeHoldScenario(dir), dir);
+    std::string why;
+    ASSERT_TRUE(services.startAll(why)) << why;
+    ASSERT_TRUE(services.waitAlive(why)) << why;
+    const std::string cli = testing::cli();
+
+    testing::Child watch;
+    const std::string log = dir + "/status.jsonl";
+    ASSERT_TRUE(watch.start(
+        {cli, "echo", "controller_status", "--config", deployment, "--timeout", "5"}, domain, log));
+    ASSERT_TRUE(waitLines(log, 100, std::chrono::seconds(5))) << "no controller_status";
+    victim_mapped = testing::mappedShmFiles(services.pid("robot_state"));
+    const std::int64_t kill_ns = nowNs();
+    services.kill9("robot_state");
+    // Half a second of statuses after the kill: the controller still publishes one per period.
+    ASSERT_TRUE(waitLines(log, static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 100,
+                          std::chrono::seconds(3)))
+        << "the controller stopped publishing its status without states";
+    watch.stop();
+
+    const auto statuses = testing::jsonLines(testing::readFile(log));
+    // The last state the controller saw, the last status of a fresh state (its first status
+    // with that state_seq), and the first no_state after the kill.
+    std::uint64_t last_state = 0;
+    for (const auto& s : statuses)
+      last_state = std::max(last_state, s["state_seq"].get<std::uint64_t>());
+    const json* fresh = nullptr;
+    const json* first_no_state = nullptr;
+    bool contiguous = true;
+    std::uint64_t previous_seq = 0;
+    for (const auto& s : statuses) {
+      const std::uint64_t seq = s["seq"].get<std::uint64_t>();
+      if (fresh && !first_no_state && seq != previous_seq + 1) contiguous = false;
+      previous_seq = seq;
+      if (!fresh && s["state_seq"].get<std::uint64_t>() == last_state) fresh = &s;
+      if (s["safety"] == "no_state" && !first_no_state) {
+        first_no_state = &s;
+        EXPECT_GE(s["stamp_ns"].get<std::int64_t>(), kill_ns) << "no_state before the kill";
+      }
+    }
+    ASSERT_NE(fresh, nullptr);
+    ASSERT_NE(first_no_state, nullptr) << "no no_state after the kill";
+    ASSERT_TRUE(contiguous) << "the echo missed a status between the last state and no_state";
+    const auto periods = (*first_no_state)["seq"].get<std::uint64_t>() - (*fresh)["seq"].get<std::uint64_t>();
+    const double after_fresh_ms =
+        static_cast<double>((*first_no_state)["stamp_ns"].get<std::int64_t>() -
+                            (*fresh)["stamp_ns"].get<std::int64_t>()) * 1e-6;
+    const double after_kill_ms =
+        static_cast<double>((*first_no_state)["stamp_ns"].get<std::int64_t>() - kill_ns) * 1e-6;
+    std::cout << "[ fault ] no_state " << periods << " statuses (" << after_fresh_ms
+              << " ms) after the last fresh state, " << after_kill_ms << " ms after the kill\n";
+    EXPECT_LE(periods, 4u);  // 3 periods + 1 of slack
+    EXPECT_GE(periods, 3u);  // not before the bound either
+    EXPECT_LE(after_fresh_ms, 4 * kDt * 1e3 + 5.0);
+    EXPECT_LE(after_kill_ms, 4 * kDt * 1e3 + 5.0);
+    // no_state holds while there are no states, and the stack is kept.
+    const json& final_status = statuses.back();
+    EXPECT_EQ(final_status["safety"], "no_state");
+    EXPECT_EQ(final_status["tasks"].size(), 6u);
+    std::string dead;
+    services.allRunning(dead);
+    EXPECT_EQ(dead, "robot_state ");
+  }
+  expectShmCleaned(victim_mapped);
+}
+
+}  // namespace
+}  // namespace clearance
