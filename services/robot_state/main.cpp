@@ -3,6 +3,7 @@
 // simulated robot (DESIGN.md's default; a hardware bridge replaces this process behind the same
 // topics). Without a fresh command the robot coasts to rest at q̈_max, never jumps.
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <atomic>
 #include <iostream>
@@ -109,13 +110,22 @@ int run(const ct::ServiceArgs& args) {
     if (!timer.wait()) ++deadline_misses;
     const std::int64_t t0 = ct::monotonicNs();
     bool took = false;
-    while (commands.take(incoming)) {
-      took = true;
-      if (!have_command || incoming.state_seq() >= latest.state_seq()) {
-        std::swap(incoming, latest);
-        have_command = true;
+    const auto takeAll = [&] {
+      while (commands.take(incoming)) {
+        took = true;
+        if (!have_command || incoming.state_seq() >= latest.state_seq()) {
+          std::swap(incoming, latest);
+          have_command = true;
+        }
       }
-    }
+    };
+    takeAll();
+    // A controller that answers at all answers within the period; one a little late (a scheduling
+    // hiccup) is waited for up to half a period rather than coasting a step, which would make the
+    // run differ from `clearance sim`'s lockstep. A controller that is silent is not waited for.
+    if (have_command && latest.state_seq() + 1 == seq &&
+        commands.waitForData(std::chrono::nanoseconds(timer.periodNs() / 2)))
+      takeAll();
     // Latency: the newest command's arrival minus the send of the state it answers (one clock).
     if (took && latest.state_seq() + sent.size() > seq && latest.state_seq() <= seq)
       latency.add(static_cast<double>(arrival_ns.load(std::memory_order_acquire) -
