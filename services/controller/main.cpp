@@ -71,6 +71,8 @@ int run(const ct::ServiceArgs& args) {
   Eigen::VectorXd q(model.nq), v(model.nv);
   std::uint64_t seq = 0, deadline_misses = 0, corrected = 0;
   int silent_periods = 0;
+  const std::uint64_t pair_set_hash = ct::pairSetHash(system);
+  bool hash_reported = false;
   ct::CycleStats stats;
   const double period_us = 1e6 / rate;
 
@@ -140,6 +142,16 @@ int run(const ct::ServiceArgs& args) {
     in_state.q = &q;
     cc::ProximityInput in_frame;
     if (have_frame) in_frame = samples.fill(frame, model.nv);
+    // A proximity started from another deployment numbers its pairs differently: its frames are
+    // invalid here (the controller stops safely), and the status says why.
+    if (have_frame && frame.pair_set_hash() != pair_set_hash) {
+      in_frame.valid = false;
+      if (!hash_reported)
+        std::cerr << "clearance-controller: proximity frames have pair-set hash "
+                  << frame.pair_set_hash() << ", this deployment's is " << pair_set_hash
+                  << ": proximity runs another deployment; stopping\n";
+      hash_reported = true;
+    }
     editor.update(controller.time());
     const Eigen::VectorXd& command = controller.step(in_state, in_frame);
     if (have_frame && frame.state_seq() < state.seq()) ++corrected;
