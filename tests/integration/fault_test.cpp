@@ -3,6 +3,8 @@
 //    at most q̈_max·dt from the previous one, never NaN; Fast DDS's shared memory the dead
 //    process left is cleaned by `fastdds shm clean`.
 //  - robot-state dies: the controller's status reports no_state within 3 of its periods (+1).
+//  - proximity dies mid-motion: the command ramps to zero, each step <= q̈_max·dt; restarted, the
+//    motion resumes from rest, each step <= q̈_max·dt.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -235,6 +237,117 @@ TEST_F(Faults, RobotStateKilledControllerReportsNoStateWithinThreePeriods) {
     EXPECT_EQ(dead, "robot_state ");
   }
   expectShmCleaned(victim_mapped);
+}
+
+/// Steps of the joint command stream: consecutive commands (by seq) only; the largest change of
+/// any joint, and whether a NaN appeared.
+struct CommandSteps {
+  double worst = 0;
+  int steps = 0;
+  bool nan = false;
+};
+CommandSteps commandSteps(const std::vector<json>& commands, std::int64_t from_ns,
+                          std::int64_t to_ns) {
+  CommandSteps r;
+  const json* previous = nullptr;
+  for (const auto& c : commands) {
+    const std::int64_t t = c["stamp_ns"].get<std::int64_t>();
+    if (t < from_ns || t > to_ns) continue;
+    for (const auto& x : c["v"])
+      if (!x.is_number() || !std::isfinite(x.get<double>())) r.nan = true;
+    if (previous && c["seq"].get<std::uint64_t>() == (*previous)["seq"].get<std::uint64_t>() + 1) {
+      ++r.steps;
+      for (std::size_t i = 0; i < c["v"].size(); ++i)
+        r.worst = std::max(r.worst,
+                           std::abs(c["v"][i].get<double>() - (*previous)["v"][i].get<double>()));
+    }
+    previous = &c;
+  }
+  return r;
+}
+
+TEST_F(Faults, ProximityKilledMidMotionStopsSmoothlyAndResumesWhenRestarted) {
+  const int domain = testing::testDomain(36);
+  const std::string deployment = testing::sourceDir() + "/config/deployments/humanoid.yaml";
+  const std::string dir = testing::makeTempDir("fault-proximity");
+  Services services(domain, deployment, testing::writeHoldScenario(dir), dir);
+  std::string why;
+  ASSERT_TRUE(services.startAll(why)) << why;
+  ASSERT_TRUE(services.waitAlive(why)) << why;
+  const std::string env = testing::shellEnv(domain), cli = testing::cli();
+  testing::Child watch;
+  const std::string log = dir + "/commands.jsonl";
+  ASSERT_TRUE(watch.start({cli, "echo", "joint_command", "--config", deployment, "--timeout", "12"},
+                          domain, log));
+  ASSERT_TRUE(waitLines(log, 1, std::chrono::seconds(5))) << "no joint_command";
+  // A slow reach that is still going when proximity dies, and after it comes back.
+  const auto reach = testing::runCommand(
+      env + cli + " pub task push --config " + deployment +
+          " --spec '{\"name\":\"reach\",\"type\":\"position\",\"frame\":\"right_gripper\","
+          "\"level\":2,\"gain\":0.5,\"target\":{\"offset\":[0.2,0,0.15]}}'",
+      true);
+  ASSERT_EQ(reach.exit_code, 0) << reach.output;
+  bool moving = false;
+  for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(3);
+       !moving && testing::SteadyClock::now() < deadline;) {
+    const auto lines = testing::jsonLines(testing::readFile(log));
+    if (!lines.empty() && maxAbs(lines.back()["v"]) > 0.05) moving = true;
+    else std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(moving) << "the robot never moved";
+  const std::int64_t kill_ns = nowNs();
+  services.kill9("proximity");
+  // Stale proximity frames: the controller ramps to zero within the stop ramp (0.1 s, or longer
+  // for the fastest joint: at most 0.33 · its limit / q̈_max) and holds.
+  bool held = false;
+  std::int64_t held_ns = 0;
+  for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(3);
+       !held && testing::SteadyClock::now() < deadline;) {
+    const auto lines = testing::jsonLines(testing::readFile(log));
+    if (!lines.empty() && lines.back()["stamp_ns"].get<std::int64_t>() > kill_ns &&
+        maxAbs(lines.back()["v"]) == 0.0) {
+      held = true;
+      held_ns = lines.back()["stamp_ns"].get<std::int64_t>();
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  ASSERT_TRUE(held) << "the command never reached zero after proximity died";
+  const double stop_s = static_cast<double>(held_ns - kill_ns) * 1e-9;
+  // Restart: frames again, and the controller resumes from rest through the transition law.
+  ASSERT_TRUE(services.start("proximity", why)) << why;
+  const std::int64_t restart_ns = nowNs();
+  bool resumed = false;
+  for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(5);
+       !resumed && testing::SteadyClock::now() < deadline;) {
+    const auto lines = testing::jsonLines(testing::readFile(log));
+    if (!lines.empty() && lines.back()["stamp_ns"].get<std::int64_t>() > restart_ns &&
+        maxAbs(lines.back()["v"]) > 0.01)
+      resumed = true;
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(resumed) << "no motion after proximity came back";
+  // Record 60 more commands of the resumption.
+  ASSERT_TRUE(waitLines(log, static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 60,
+                        std::chrono::seconds(3)));
+  watch.stop();
+  const auto commands = testing::jsonLines(testing::readFile(log));
+  const CommandSteps stop = commandSteps(commands, kill_ns, restart_ns);
+  const CommandSteps resume = commandSteps(commands, restart_ns, nowNs());
+  const double bound = kMaxAcceleration * kDt + 1e-9;
+  std::cout << "[ fault ] proximity killed: command at zero " << stop_s << " s later ("
+            << stop.steps << " steps, largest " << stop.worst << " rad/s); resumed with steps up to "
+            << resume.worst << " rad/s over " << resume.steps << " steps\n";
+  EXPECT_FALSE(stop.nan);
+  EXPECT_FALSE(resume.nan);
+  EXPECT_GT(stop.steps, 10);
+  EXPECT_LE(stop.worst, bound);
+  EXPECT_LE(stop_s, 0.5);  // the ramp (at most 0.33 of the fastest limit / q̈_max) + detection
+  EXPECT_GT(resume.steps, 10);
+  EXPECT_LE(resume.worst, bound);
+  std::string dead;
+  EXPECT_TRUE(services.allRunning(dead)) << dead;
 }
 
 }  // namespace
