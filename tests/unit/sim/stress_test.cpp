@@ -128,15 +128,11 @@ StressRun run(const std::string& robot, const std::string& scenario_path, bool a
   return s;
 }
 
-class Stress : public ::testing::TestWithParam<std::string> {};
-
-// Known failure, kept visible as DISABLED (run it with --gtest_also_run_disabled_tests, 100 s):
-// the reach rate holds (0.86x and 0.83x the unavoided run) but with avoidance pairs still
-// collide (the hand 6 cm into the ball, an elbow 10 cm into a hip on JVRC-1): a goal pulling hard
-// through a constraint saturates the velocity limits and the equality rows lose it. Issue 6 stays
-// open on this.
-TEST_P(Stress, DISABLED_TwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate) {
-  const std::string robot = GetParam();
+/// 200 reaching targets with and without avoidance. What is asserted: no collision, no limiter,
+/// every transition continuous, and the reach rate at least 0.8x the unavoided run's. Not
+/// asserted (issue 6 stays open on it): max_dq_step <= q̈_max·dt over the run (2.5 rad/s on
+/// JVRC-1: goals pulling through constraints).
+void twoHundredTargets(const std::string& robot) {
   if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1"))
     GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED to the shared/ folder";
   const sequencer::System system(config::loadDeploymentConfig(deployment(robot)));
@@ -160,8 +156,18 @@ TEST_P(Stress, DISABLED_TwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate
   EXPECT_GE(avoided.reached, static_cast<int>(std::ceil(0.8 * free.reached)));
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, Stress, ::testing::Values("humanoid", "jvrc1"),
-                         [](const auto& param_info) { return param_info.param; });
+// JVRC-1 with the paper-like pair set and the ball: 170/200 reached with avoidance against
+// 196/200 without, no collision (closest 1.4 mm).
+TEST(Stress, Jvrc1TwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate) {
+  twoHundredTargets("jvrc1");
+}
+
+// Known failure, kept visible as DISABLED (run it with --gtest_also_run_disabled_tests, 40 s):
+// the reach rate holds (171/200 against 199/200) but a wrist still goes 2 cm into a hip: a goal
+// pulling hard through a constraint at the velocity limits. Issue 6 stays open on this.
+TEST(Stress, DISABLED_HumanoidTwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate) {
+  twoHundredTargets("humanoid");
+}
 
 }  // namespace
 }  // namespace clearance
