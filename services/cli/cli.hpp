@@ -37,6 +37,9 @@ class Args {
   std::vector<std::string> flags_set_;
 };
 
+/// `--domain N` when given (the DDS verbs; else CLEARANCE_DOMAIN_ID, else the deployment's).
+std::optional<int> domainOption(const Args& args);
+
 /// Parses "v1,v2,..." or "v1 v2 ..." into numbers; throws UsageError naming `what`.
 std::vector<double> parseNumberList(const std::string& text, const std::string& what);
 

@@ -8,10 +8,10 @@
 #include <iostream>
 #include <map>
 
-#include "cli.hpp"
 #include "clearance/config/deployment.hpp"
 #include "clearance/transport/participant.hpp"
 #include "clearance/transport/reader.hpp"
+#include "cli.hpp"
 #include "dds_json.hpp"
 
 namespace clearance::cli {
@@ -19,11 +19,6 @@ namespace {
 
 namespace ct = clearance::transport;
 using Clock = std::chrono::steady_clock;
-
-std::optional<int> domainOption(const Args& args) {
-  if (!args.get("domain")) return std::nullopt;
-  return static_cast<int>(args.number("domain"));
-}
 
 template <class Msg>
 int echo(ct::Participant& participant, long long count, double timeout_s) {
@@ -34,8 +29,8 @@ int echo(ct::Participant& participant, long long count, double timeout_s) {
       Clock::now() + std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000));
   while ((count <= 0 || printed < count) && (timeout_s <= 0 || Clock::now() < deadline)) {
     if (!reader.waitForData(std::chrono::milliseconds(100))) continue;
-    for (ct::Change c; (count <= 0 || printed < count) &&
-                       (c = reader.takeNext(m)) != ct::Change::kNone;) {
+    for (ct::Change c;
+         (count <= 0 || printed < count) && (c = reader.takeNext(m)) != ct::Change::kNone;) {
       nlohmann::json j = toJson(m);
       if (c == ct::Change::kDisposed) j["disposed"] = true;
       std::cout << j.dump() << "\n" << std::flush;

@@ -30,7 +30,9 @@ namespace clearance::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-void onInterrupt(int) { g_interrupted.store(true); }
+void onInterrupt(int) {
+  g_interrupted.store(true);
+}
 
 int runLaunch(const std::vector<std::string>& argv) {
   const Args args(argv, {}, {"config", "record", "domain", "scenario", "timeout", "logs"});
@@ -38,15 +40,15 @@ int runLaunch(const std::vector<std::string>& argv) {
   options.config = std::filesystem::absolute(args.require("config")).string();
   if (!std::filesystem::exists(options.config))
     throw UsageError("--config: no file '" + options.config + "'");
-  if (const auto d = args.get("domain")) options.domain = static_cast<int>(args.number("domain"));
+  options.domain = domainOption(args);
   options.scenario = args.get("scenario").value_or("");
   options.timeout_s = args.get("timeout") ? args.number("timeout") : 120.0;
   const std::string record = args.get("record").value_or("");
-  options.logs = args.get("logs").value_or(
-      record.empty() ? (std::filesystem::temp_directory_path() /
-                        ("clearance-launch-" + std::to_string(getpid())))
-                           .string()
-                     : (std::filesystem::path(record) / "logs").string());
+  options.logs =
+      args.get("logs").value_or(record.empty() ? (std::filesystem::temp_directory_path() /
+                                                  ("clearance-launch-" + std::to_string(getpid())))
+                                                     .string()
+                                               : (std::filesystem::path(record) / "logs").string());
   struct sigaction sa {};
   sa.sa_handler = onInterrupt;
   sigemptyset(&sa.sa_mask);

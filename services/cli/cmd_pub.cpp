@@ -13,12 +13,12 @@
 #include <iostream>
 #include <thread>
 
-#include "cli.hpp"
 #include "clearance/config/deployment.hpp"
 #include "clearance/transport/clock.hpp"
 #include "clearance/transport/participant.hpp"
 #include "clearance/transport/reader.hpp"
 #include "clearance/transport/writer.hpp"
+#include "cli.hpp"
 #include "dds_json.hpp"
 
 namespace clearance::cli {
@@ -27,19 +27,14 @@ namespace {
 namespace ct = clearance::transport;
 using Clock = std::chrono::steady_clock;
 
-std::optional<int> domainOption(const Args& args) {
-  if (!args.get("domain")) return std::nullopt;
-  return static_cast<int>(args.number("domain"));
-}
-
 /// Waits for a matched reader, writes, and waits until every matched reader acknowledged the
 /// sample, so that the process can exit without losing it.
 template <class Msg>
 bool deliver(ct::Writer<Msg>& writer, const Msg& m, double timeout_s, const char* what) {
   const auto timeout = std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000));
   if (!writer.waitForMatch(1, timeout)) {
-    std::cerr << "pub: no reader of " << writer.topic() << " within " << timeout_s << " s ("
-              << what << " not running?";
+    std::cerr << "pub: no reader of " << writer.topic() << " within " << timeout_s << " s (" << what
+              << " not running?";
     if (writer.incompatibleQos() > 0)
       std::cerr << "; " << writer.incompatibleQos() << " readers with incompatible QoS";
     std::cerr << ")\n";
@@ -110,8 +105,8 @@ int pubTask(const std::string& op, const Args& args) {
   } catch (const nlohmann::json::exception& e) {
     throw UsageError(std::string("--spec: not JSON: ") + e.what());
   }
-  const std::string id = "cli-" + std::to_string(getpid()) + "-" +
-                         std::to_string(ct::monotonicNs() % 1000000000);
+  const std::string id =
+      "cli-" + std::to_string(getpid()) + "-" + std::to_string(ct::monotonicNs() % 1000000000);
   msg::TaskCommand command;
   try {
     command = taskCommandFromJson(op, spec, id);
@@ -122,7 +117,8 @@ int pubTask(const std::string& op, const Args& args) {
   ct::Participant participant(deployment.dds, domainOption(args), "clearance_pub");
   ct::Reader<msg::ControllerStatus> status_reader(participant);
   ct::Writer<msg::TaskCommand> writer(participant);
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long long>(timeout * 1000));
+  const auto deadline =
+      Clock::now() + std::chrono::milliseconds(static_cast<long long>(timeout * 1000));
   if (!deliver(writer, command, timeout, "the controller")) return 4;
   msg::ControllerStatus status;
   while (Clock::now() < deadline) {
@@ -134,8 +130,7 @@ int pubTask(const std::string& op, const Args& args) {
             std::cerr << "pub: task command " << id << " accepted\n";
             return 0;
           }
-          std::cerr << "pub: task command " << id << " refused: " << r.reason().to_string()
-                    << "\n";
+          std::cerr << "pub: task command " << id << " refused: " << r.reason().to_string() << "\n";
           return 3;
         }
   }

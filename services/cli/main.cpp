@@ -82,6 +82,13 @@ double Args::number(const std::string& name) const {
   return values.front();
 }
 
+std::optional<int> domainOption(const Args& args) {
+  if (!args.get("domain")) return std::nullopt;
+  const double d = args.number("domain");
+  if (d != static_cast<int>(d)) throw UsageError("--domain: expected an integer 0..232");
+  return static_cast<int>(d);
+}
+
 std::vector<double> parseNumberList(const std::string& text, const std::string& what) {
   std::vector<double> out;
   std::string token;

@@ -119,8 +119,7 @@ int run(const ct::ServiceArgs& args) {
     while (commands.take(incoming_command)) {
       const std::string origin = "task_command '" + incoming_command.request_id().to_string() + "'";
       try {
-        Pending p{incoming_command,
-                  cs::parseCommand(ct::toNode(incoming_command), system, origin)};
+        Pending p{incoming_command, cs::parseCommand(ct::toNode(incoming_command), system, origin)};
         pending.push_back(std::move(p));
       } catch (const std::exception& e) {
         reply(incoming_command, false, e.what());
@@ -210,18 +209,5 @@ int run(const ct::ServiceArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const ct::ServiceArgs args = ct::parseServiceArgs(argc, argv, "clearance-controller");
-  ct::installStopHandler();
-  try {
-    return run(args);
-  } catch (const clearance::config::ConfigError& e) {
-    std::cerr << "clearance-controller: " << e.what() << "\n";
-    return 2;
-  } catch (const ct::StartupError& e) {
-    std::cerr << "clearance-controller: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "clearance-controller: " << e.what() << "\n";
-    return 1;
-  }
+  return ct::serviceMain(argc, argv, "clearance-controller", run);
 }

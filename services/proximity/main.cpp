@@ -63,8 +63,7 @@ class World {
         set.move(name, pose);
       } else {
         // New, or a new shape: built off the cycle (a convex hull allocates).
-        cp::Obstacle built =
-            cp::makeObstacle(o, system_.model(), cp::kDefaultObstacleActivation);
+        cp::Obstacle built = cp::makeObstacle(o, system_.model(), cp::kDefaultObstacleActivation);
         if (set.find(name) >= 0) set.remove(name);
         set.add(std::move(built));
         std::cerr << "clearance-proximity: obstacle '" << name << "' (" << o.shape << ") added\n";
@@ -137,8 +136,7 @@ int run(const ct::ServiceArgs& args) {
     last_state = state.seq();
     const std::int64_t t0 = ct::monotonicNs();
     clearance::model::forwardKinematics(model, kinematics, q);
-    cp::computeProximity(*system.setup.proximity, model, kinematics, *system.setup.obstacles,
-                         data);
+    cp::computeProximity(*system.setup.proximity, model, kinematics, *system.setup.obstacles, data);
     const double compute_us = static_cast<double>(ct::monotonicNs() - t0) * 1e-3;
     encoder.encode(data, state.seq(), state.stamp_ns(), ++seq, ct::monotonicNs(), compute_us,
                    frame);
@@ -147,8 +145,7 @@ int run(const ct::ServiceArgs& args) {
     if (cycle_us > period_us) ++deadline_misses;
     stats.add(cycle_us);
     health.tick("running", stats, deadline_misses,
-                frames.incompatibleQos() + states.incompatibleQos() +
-                    obstacles.incompatibleQos(),
+                frames.incompatibleQos() + states.incompatibleQos() + obstacles.incompatibleQos(),
                 bad_states ? "bad states " + std::to_string(bad_states) : std::string());
   }
   return 0;
@@ -157,18 +154,5 @@ int run(const ct::ServiceArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const ct::ServiceArgs args = ct::parseServiceArgs(argc, argv, "clearance-proximity");
-  ct::installStopHandler();
-  try {
-    return run(args);
-  } catch (const clearance::config::ConfigError& e) {
-    std::cerr << "clearance-proximity: " << e.what() << "\n";
-    return 2;
-  } catch (const ct::StartupError& e) {
-    std::cerr << "clearance-proximity: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "clearance-proximity: " << e.what() << "\n";
-    return 1;
-  }
+  return ct::serviceMain(argc, argv, "clearance-proximity", run);
 }

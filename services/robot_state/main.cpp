@@ -3,9 +3,9 @@
 // simulated robot (DESIGN.md's default; a hardware bridge replaces this process behind the same
 // topics). Without a fresh command the robot coasts to rest at q̈_max, never jumps.
 #include <algorithm>
-#include <chrono>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <iostream>
 #include <vector>
 
@@ -76,8 +76,9 @@ int run(const ct::ServiceArgs& args) {
   // Latency is measured at arrival, not at the next tick: Fast DDS's reception thread stamps each
   // command as it lands (an atomic store, nothing else), and the tick takes it.
   std::atomic<std::int64_t> arrival_ns{0};
-  ct::Reader<msg::JointCommand> commands(
-      participant, [&arrival_ns] { arrival_ns.store(ct::monotonicNs(), std::memory_order_release); });
+  ct::Reader<msg::JointCommand> commands(participant, [&arrival_ns] {
+    arrival_ns.store(ct::monotonicNs(), std::memory_order_release);
+  });
   ct::HealthReporter health(participant, "robot_state");
 
   const double dt = 1.0 / rate;
@@ -152,10 +153,10 @@ int run(const ct::ServiceArgs& args) {
       detail = "p50 " + std::to_string(latency.quantile(0.5)) + " p99 " +
                std::to_string(latency.quantile(0.99)) + " max " + std::to_string(latency.max()) +
                " n " + std::to_string(latency.count()) + " coast " + std::to_string(coasting);
-    health.tick("running", stats, deadline_misses,
-                states.incompatibleQos() + commands.incompatibleQos() +
-                    description.incompatibleQos(),
-                detail);
+    health.tick(
+        "running", stats, deadline_misses,
+        states.incompatibleQos() + commands.incompatibleQos() + description.incompatibleQos(),
+        detail);
   }
   return 0;
 }
@@ -163,18 +164,5 @@ int run(const ct::ServiceArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const ct::ServiceArgs args = ct::parseServiceArgs(argc, argv, "clearance-robot-state");
-  ct::installStopHandler();
-  try {
-    return run(args);
-  } catch (const clearance::config::ConfigError& e) {
-    std::cerr << "clearance-robot-state: " << e.what() << "\n";
-    return 2;
-  } catch (const ct::StartupError& e) {
-    std::cerr << "clearance-robot-state: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "clearance-robot-state: " << e.what() << "\n";
-    return 1;
-  }
+  return ct::serviceMain(argc, argv, "clearance-robot-state", run);
 }

@@ -169,7 +169,8 @@ int run(const ct::ServiceArgs& args) {
         break;
       }
       default:
-        std::cerr << "clearance-sequencer: t = " << t << ": the " << (a.kind == K::Walk ? "walk" : "fault")
+        std::cerr << "clearance-sequencer: t = " << t << ": the "
+                  << (a.kind == K::Walk ? "walk" : "fault")
                   << " action runs in clearance sim only (in the distributed run, faults are "
                      "real: stop a service); skipped\n";
     }
@@ -215,8 +216,7 @@ int run(const ct::ServiceArgs& args) {
         if (world.count(name)) ct::toMessage(world[name], mine);
         if (!world.count(name) || !(mine == obstacle)) publishObstacle(o);
       } catch (const std::exception& e) {
-        std::cerr << "clearance-sequencer: obstacle '" << name << "' refused: " << e.what()
-                  << "\n";
+        std::cerr << "clearance-sequencer: obstacle '" << name << "' refused: " << e.what() << "\n";
       }
     }
     while (statuses.take(status))
@@ -271,8 +271,10 @@ int run(const ct::ServiceArgs& args) {
       if (started) detail += " start_seq " + std::to_string(start_seq);
     }
     ct::CycleStats none;
-    health.tick(done ? "done" : started ? "running" : "ready", none, 0,
-                task_writer.incompatibleQos() + world_out.incompatibleQos(), detail);
+    health.tick(done      ? "done"
+                : started ? "running"
+                          : "ready",
+                none, 0, task_writer.incompatibleQos() + world_out.incompatibleQos(), detail);
   }
   return 0;
 }
@@ -280,18 +282,5 @@ int run(const ct::ServiceArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const ct::ServiceArgs args = ct::parseServiceArgs(argc, argv, "clearance-sequencer");
-  ct::installStopHandler();
-  try {
-    return run(args);
-  } catch (const clearance::config::ConfigError& e) {
-    std::cerr << "clearance-sequencer: " << e.what() << "\n";
-    return 2;
-  } catch (const ct::StartupError& e) {
-    std::cerr << "clearance-sequencer: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "clearance-sequencer: " << e.what() << "\n";
-    return 1;
-  }
+  return ct::serviceMain(argc, argv, "clearance-sequencer", run);
 }

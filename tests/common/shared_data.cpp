@@ -6,8 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
+#include <vector>
 
 namespace clearance::testing {
 namespace fs = std::filesystem;
@@ -65,6 +67,26 @@ CommandResult runCommand(const std::string& command, bool merge_stderr) {
 std::string cliPath() {
   const char* env = std::getenv("CLEARANCE_CLI");
   return env ? env : "clearance";
+}
+
+std::vector<std::map<std::string, std::string>> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');)
+    header.push_back(cell);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, std::string> row;
+    std::size_t i = 0;
+    for (std::string cell; std::getline(ls, cell, ',') && i < header.size(); ++i)
+      row[header[i]] = cell;
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 }  // namespace clearance::testing

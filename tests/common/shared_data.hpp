@@ -2,7 +2,9 @@
 // Where tests find ../shared (robot models, reference STP-BVs) and the CLI binary.
 
 #include <optional>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace clearance::testing {
 
@@ -32,6 +34,9 @@ CommandResult runCommand(const std::string& command, bool merge_stderr = false);
 
 /// The `clearance` CLI binary, from $CLEARANCE_CLI (set by CTest).
 std::string cliPath();
+
+/// A CSV file with a header line (timeseries.csv): one map column -> cell per row.
+std::vector<std::map<std::string, std::string>> readCsv(const std::string& path);
 
 }  // namespace clearance::testing
 

@@ -27,26 +27,6 @@ std::string environmentFor(int domain) {
          " CLEARANCE_QOS_PROFILES=" + testing::testQosProfiles() + " ";
 }
 
-std::vector<std::map<std::string, std::string>> readCsv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');)
-    header.push_back(cell);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::map<std::string, std::string> row;
-    std::size_t i = 0;
-    for (std::string cell; std::getline(ls, cell, ',') && i < header.size(); ++i)
-      row[header[i]] = cell;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 class Launch : public ::testing::Test {
  protected:
   void TearDown() override { testing::runCommand("fastdds shm clean"); }
@@ -87,7 +67,7 @@ TEST_F(Launch, BallScenarioAsFourProcessesFollowsTheInProcessRun) {
                 2 * kDt + 1e-9);
   }
   // Watched distances, aligned by scenario time.
-  const auto a = readCsv(out + "/timeseries.csv"), b = readCsv(sim_out + "/timeseries.csv");
+  const auto a = testing::readCsv(out + "/timeseries.csv"), b = testing::readCsv(sim_out + "/timeseries.csv");
   const std::string column = "distance:right_gripper / ball";
   std::map<long, double> sim_d;
   double max_rate = 0, previous = std::nan("");

@@ -10,7 +10,9 @@
 #include <cstring>
 #include <iostream>
 
+#include "clearance/config/error.hpp"
 #include "clearance/transport/clock.hpp"
+#include "clearance/transport/error.hpp"
 #include "clearance/transport/writer.hpp"
 
 namespace clearance::transport {
@@ -18,12 +20,13 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-void onSignal(int) { g_stop.store(true); }
+void onSignal(int) {
+  g_stop.store(true);
+}
 
 [[noreturn]] void usage(const std::string& service, const std::string& problem) {
   std::cerr << service << ": " << problem << "\n"
-            << "usage: " << service
-            << " --config DEPLOYMENT.yaml [--domain N]"
+            << "usage: " << service << " --config DEPLOYMENT.yaml [--domain N]"
             << (service == "clearance-sequencer" ? " [--scenario FILE] [--start]" : "") << "\n";
   std::exit(2);
 }
@@ -63,6 +66,24 @@ ServiceArgs parseServiceArgs(int argc, char** argv, const std::string& service) 
   return args;
 }
 
+int serviceMain(int argc, char** argv, const std::string& service,
+                const std::function<int(const ServiceArgs&)>& run) {
+  const ServiceArgs args = parseServiceArgs(argc, argv, service);
+  installStopHandler();
+  try {
+    return run(args);
+  } catch (const config::ConfigError& e) {
+    std::cerr << service << ": " << e.what() << "\n";
+    return 2;
+  } catch (const StartupError& e) {
+    std::cerr << service << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << service << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
 void installStopHandler() {
   struct sigaction sa {};
   sa.sa_handler = onSignal;
@@ -71,7 +92,9 @@ void installStopHandler() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-bool stopRequested() { return g_stop.load(std::memory_order_relaxed); }
+bool stopRequested() {
+  return g_stop.load(std::memory_order_relaxed);
+}
 
 void announceReady(const std::string& service) {
   std::cout << "READY " << service << std::endl;
@@ -116,7 +139,9 @@ bool PeriodTimer::wait() {
   return true;
 }
 
-CycleStats::CycleStats() { window_.reserve(8192); }
+CycleStats::CycleStats() {
+  window_.reserve(8192);
+}
 
 void CycleStats::add(double us) {
   if (window_.size() < window_.capacity()) window_.push_back(us);
@@ -140,7 +165,9 @@ HealthReporter::HealthReporter(Participant& participant, std::string service)
 
 HealthReporter::~HealthReporter() = default;
 
-bool HealthReporter::due() const { return monotonicNs() - last_ns_ >= 1000000000; }
+bool HealthReporter::due() const {
+  return monotonicNs() - last_ns_ >= 1000000000;
+}
 
 void HealthReporter::tick(const std::string& state, CycleStats& stats,
                           std::uint64_t deadline_misses, std::uint64_t incompatible_qos,

@@ -38,26 +38,6 @@ Sim runSim(const std::string& args) {
   return s;
 }
 
-std::vector<std::map<std::string, std::string>> readCsv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');)
-    header.push_back(cell);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::map<std::string, std::string> row;
-    std::size_t i = 0;
-    for (std::string cell; std::getline(ls, cell, ',') && i < header.size(); ++i)
-      row[header[i]] = cell;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 TEST(SimCli, DistanceHeadGripperOnTheHumanoidDecaysExponentiallyWithoutCollision) {
   const std::string out = testing::makeTempDir("sim-dhg");
   const Sim s = runSim("--config " + deployment("humanoid") + " --out " + out);
@@ -75,7 +55,7 @@ TEST(SimCli, DistanceHeadGripperOnTheHumanoidDecaysExponentiallyWithoutCollision
     }
   EXPECT_TRUE(found);
   // Least-squares slope of ln|δ − α0| from 5/μ after the push until |δ − α0| = 1e-4: −λ/2 (λ = 1).
-  const auto rows = readCsv(out + "/timeseries.csv");
+  const auto rows = testing::readCsv(out + "/timeseries.csv");
   const double push = 0.2, mu = 5.0, lambda = 1.0;
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
   int n = 0;
@@ -169,7 +149,7 @@ TEST(SimCli, FaultsRampTheCommandToZeroAndMotionResumes) {
   EXPECT_EQ(resumes, 2);
   EXPECT_TRUE(j["success"].get<bool>()) << j["success_report"];
   // The command never carries a NaN: every q̇ norm in the series is finite.
-  for (const auto& row : readCsv(out + "/timeseries.csv"))
+  for (const auto& row : testing::readCsv(out + "/timeseries.csv"))
     EXPECT_TRUE(std::isfinite(std::stod(row.at("qdot_norm"))));
 }
 
@@ -245,7 +225,7 @@ Contacts twoContacts(const std::string& robot, const std::string& name, bool* co
       runSim("--config " + deployment(robot) + " --scenario " + scenario(name) + " --out " + out);
   EXPECT_EQ(s.exit_code, 0) << s.output;
   *collided = s.summary["collisions"].get<int>() > 0;
-  const auto rows = readCsv(out + "/timeseries.csv");
+  const auto rows = testing::readCsv(out + "/timeseries.csv");
   const char* columns[2] = {"distance:right_elbow / right_elbow_neighbour",
                             "distance:right_wrist / right_wrist_neighbour"};
   Contacts c{};

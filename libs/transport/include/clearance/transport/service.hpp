@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,11 @@ struct ServiceArgs {
 /// Parses `SERVICE --config FILE [--domain N] [--scenario FILE] [--start]`. On a bad command
 /// line prints the usage and exits with code 2.
 ServiceArgs parseServiceArgs(int argc, char** argv, const std::string& service);
+
+/// A service's main(): parses the command line, installs the stop handler and runs `run`. A
+/// configuration or DDS start-up error is printed and exits 2, any other exception exits 1.
+int serviceMain(int argc, char** argv, const std::string& service,
+                const std::function<int(const ServiceArgs&)>& run);
 
 /// SIGINT and SIGTERM set a flag the loops poll; they never interrupt a cycle.
 void installStopHandler();
