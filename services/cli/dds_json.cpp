@@ -78,12 +78,20 @@ std::string text(const json& j, const std::string& key) {
 json toJson(const msg::RobotDescription& m) {
   json joints = json::array();
   for (const auto& j : m.joints())
-    joints.push_back({{"name", j.name().to_string()}, {"q_index", j.q_index()},
-                      {"v_index", j.v_index()}, {"lower", j.lower()}, {"upper", j.upper()},
+    joints.push_back({{"name", j.name().to_string()},
+                      {"q_index", j.q_index()},
+                      {"v_index", j.v_index()},
+                      {"lower", j.lower()},
+                      {"upper", j.upper()},
                       {"velocity_limit", j.velocity_limit()}});
-  return {{"robot_name", m.robot_name().to_string()}, {"deployment", m.deployment().to_string()},
-          {"nq", m.nq()}, {"nv", m.nv()}, {"floating_base", m.floating_base()},
-          {"rate_hz", m.rate_hz()}, {"model_hash", m.model_hash()}, {"joints", joints}};
+  return {{"robot_name", m.robot_name().to_string()},
+          {"deployment", m.deployment().to_string()},
+          {"nq", m.nq()},
+          {"nv", m.nv()},
+          {"floating_base", m.floating_base()},
+          {"rate_hz", m.rate_hz()},
+          {"model_hash", m.model_hash()},
+          {"joints", joints}};
 }
 
 json toJson(const msg::RobotState& m) {
@@ -92,25 +100,39 @@ json toJson(const msg::RobotState& m) {
 
 json toJson(const msg::JointCommand& m) {
   static const char* modes[] = {"running", "stopping", "holding", "no_state"};
-  return {{"seq", m.seq()}, {"stamp_ns", m.stamp_ns()}, {"state_seq", m.state_seq()},
+  return {{"seq", m.seq()},
+          {"stamp_ns", m.stamp_ns()},
+          {"state_seq", m.state_seq()},
           {"state_stamp_ns", m.state_stamp_ns()},
-          {"mode", m.mode() <= msg::MODE_NO_STATE ? modes[m.mode()] : "?"}, {"v", m.v()}};
+          {"mode", m.mode() <= msg::MODE_NO_STATE ? modes[m.mode()] : "?"},
+          {"v", m.v()}};
 }
 
 json toJson(const msg::ProximityFrame& m) {
   json pairs = json::array();
   for (const auto& p : m.pairs())
-    pairs.push_back({{"key", p.key()}, {"body_a", p.body_a()}, {"body_b", p.body_b()},
-                     {"obstacle_slot", p.obstacle_slot()}, {"distance", p.distance()},
-                     {"activation", p.activation()}, {"point_a", arr(p.point_a())},
-                     {"point_b", arr(p.point_b())}, {"normal", arr(p.normal())}});
+    pairs.push_back({{"key", p.key()},
+                     {"body_a", p.body_a()},
+                     {"body_b", p.body_b()},
+                     {"obstacle_slot", p.obstacle_slot()},
+                     {"distance", p.distance()},
+                     {"activation", p.activation()},
+                     {"point_a", arr(p.point_a())},
+                     {"point_b", arr(p.point_b())},
+                     {"normal", arr(p.normal())}});
   json names = json::array();
   for (const auto& n : m.obstacle_names())
     names.push_back(n.to_string());
-  return {{"seq", m.seq()}, {"stamp_ns", m.stamp_ns()}, {"state_seq", m.state_seq()},
-          {"state_stamp_ns", m.state_stamp_ns()}, {"compute_us", m.compute_us()},
-          {"pair_set_hash", m.pair_set_hash()}, {"pair_count", m.pair_count()},
-          {"exact_count", m.exact_count()}, {"dropped", m.dropped()}, {"pairs", pairs},
+  return {{"seq", m.seq()},
+          {"stamp_ns", m.stamp_ns()},
+          {"state_seq", m.state_seq()},
+          {"state_stamp_ns", m.state_stamp_ns()},
+          {"compute_us", m.compute_us()},
+          {"pair_set_hash", m.pair_set_hash()},
+          {"pair_count", m.pair_count()},
+          {"exact_count", m.exact_count()},
+          {"dropped", m.dropped()},
+          {"pairs", pairs},
           {"obstacle_names", names}};
 }
 
@@ -118,8 +140,12 @@ json toJson(const msg::Obstacle& m) {
   static const char* shapes[] = {"sphere", "box", "capsule", "convex"};
   return {{"name", m.name().to_string()},
           {"shape", m.shape() <= msg::SHAPE_CONVEX ? shapes[m.shape()] : "?"},
-          {"radius", m.radius()}, {"length", m.length()}, {"half_extents", arr(m.half_extents())},
-          {"points", m.points()}, {"frame", m.frame().to_string()}, {"pose", arr(m.pose())},
+          {"radius", m.radius()},
+          {"length", m.length()},
+          {"half_extents", arr(m.half_extents())},
+          {"points", m.points()},
+          {"frame", m.frame().to_string()},
+          {"pose", arr(m.pose())},
           {"activation_distance", m.activation_distance()}};
 }
 
@@ -140,24 +166,41 @@ json toJson(const msg::TaskCommand& m) {
 json toJson(const msg::ControllerStatus& m) {
   json tasks = json::array(), replies = json::array();
   for (const auto& t : m.tasks())
-    tasks.push_back({{"name", t.name().to_string()}, {"type", t.task_type().to_string()},
-                     {"level", t.level()}, {"error", t.error()}});
+    tasks.push_back({{"name", t.name().to_string()},
+                     {"type", t.task_type().to_string()},
+                     {"level", t.level()},
+                     {"error", t.error()}});
   for (const auto& r : m.replies())
-    replies.push_back({{"request_id", r.request_id().to_string()}, {"accepted", r.accepted()},
+    replies.push_back({{"request_id", r.request_id().to_string()},
+                       {"accepted", r.accepted()},
                        {"reason", r.reason().to_string()}});
-  return {{"seq", m.seq()}, {"stamp_ns", m.stamp_ns()}, {"state_seq", m.state_seq()},
-          {"proximity_state_seq", m.proximity_state_seq()}, {"corrected", m.corrected()},
-          {"safety", m.safety().to_string()}, {"fault", m.fault().to_string()},
-          {"min_distance", m.min_distance()}, {"solver_us", m.solver_us()},
-          {"saturations", m.saturations()}, {"tasks", tasks}, {"replies", replies},
-          {"exact_pairs", m.exact_pairs()}};
+  return {{"seq", m.seq()},
+          {"stamp_ns", m.stamp_ns()},
+          {"state_seq", m.state_seq()},
+          {"proximity_state_seq", m.proximity_state_seq()},
+          {"corrected", m.corrected()},
+          {"safety", m.safety().to_string()},
+          {"fault", m.fault().to_string()},
+          {"min_distance", m.min_distance()},
+          {"solver_us", m.solver_us()},
+          {"saturations", m.saturations()},
+          {"tasks", tasks},
+          {"replies", replies},
+          {"exact_pairs", m.exact_pairs()},
+          {"transition", m.transition().to_string()},
+          {"dq_jump", m.dq_jump()}};
 }
 
 json toJson(const msg::Health& m) {
-  return {{"service", m.service().to_string()}, {"seq", m.seq()}, {"stamp_ns", m.stamp_ns()},
-          {"state", m.state().to_string()}, {"rate_hz", m.rate_hz()},
-          {"cycle_p50_us", m.cycle_p50_us()}, {"cycle_p99_us", m.cycle_p99_us()},
-          {"deadline_misses", m.deadline_misses()}, {"incompatible_qos", m.incompatible_qos()},
+  return {{"service", m.service().to_string()},
+          {"seq", m.seq()},
+          {"stamp_ns", m.stamp_ns()},
+          {"state", m.state().to_string()},
+          {"rate_hz", m.rate_hz()},
+          {"cycle_p50_us", m.cycle_p50_us()},
+          {"cycle_p99_us", m.cycle_p99_us()},
+          {"deadline_misses", m.deadline_misses()},
+          {"incompatible_qos", m.incompatible_qos()},
           {"detail", m.detail().to_string()}};
 }
 
@@ -173,9 +216,9 @@ msg::TaskCommand taskCommandFromJson(const std::string& op, const json& j,
   c.request_id(request_id);
   if (op == "push") {
     c.op(msg::TASK_PUSH);
-    only(j, "spec", {"name", "type", "level", "gain", "frame", "reference_frame", "offset",
-                     "axes", "target", "axis", "joints", "form", "rows", "pairs", "pair",
-                     "margin", "weights"});
+    only(j, "spec",
+         {"name", "type", "level", "gain", "frame", "reference_frame", "offset", "axes", "target",
+          "axis", "joints", "form", "rows", "pairs", "pair", "margin", "weights"});
     msg::TaskSpec& s = c.spec();
     if (j.contains("name")) s.name(text(j["name"], "name"));
     if (j.contains("type")) s.task_type(text(j["type"], "type"));
@@ -189,7 +232,8 @@ msg::TaskCommand taskCommandFromJson(const std::string& op, const json& j,
       s.gain(number(j["gain"], "gain"));
     }
     if (j.contains("frame")) s.frame(text(j["frame"], "frame"));
-    if (j.contains("reference_frame")) s.reference_frame(text(j["reference_frame"], "reference_frame"));
+    if (j.contains("reference_frame"))
+      s.reference_frame(text(j["reference_frame"], "reference_frame"));
     if (j.contains("offset")) vec3(j["offset"], "offset", s.offset());
     if (j.contains("axes")) {
       std::string axes;
@@ -266,7 +310,8 @@ msg::TaskCommand taskCommandFromJson(const std::string& op, const json& j,
     c.level(static_cast<int>(number(j.at("level"), "level")));
     return c;
   }
-  throw std::invalid_argument("'" + op + "': expected push, remove, update, move_target or set_level");
+  throw std::invalid_argument("'" + op +
+                              "': expected push, remove, update, move_target or set_level");
 }
 
 }  // namespace clearance::cli

@@ -111,16 +111,38 @@ struct Recorder::Impl {
         }
         ts.final = t.error();
       }
+      if (!status.transition().to_string().empty())
+        stack_events.push_back(
+            {status.state_seq(), status.transition().to_string(), status.dq_jump()});
       for (const msg::CommandReply& r : status.replies()) {
         const std::string id = r.request_id().to_string();
         if (replies.count(id)) continue;
         replies[id] = {status.state_seq(), r.accepted(), r.reason().to_string()};
         reply_order.push_back(id);
       }
-      safety = status.safety().to_string();
+      if (status.safety().to_string() != safety) {
+        safety = status.safety().to_string();
+        safety_events.push_back(
+            {status.state_seq(), safety + (status.fault().to_string() != "none"
+                                               ? " (" + status.fault().to_string() + ")"
+                                               : "")});
+      }
+    }
+    // robot-state's clock: the period between consecutive states' send stamps.
+    while (states.take(state)) {
+      if (last_state_seq && state.seq() == last_state_seq + 1)
+        period_jitter_us.push_back(
+            std::abs(static_cast<double>(state.stamp_ns() - last_state_stamp) * 1e-3 - dt * 1e6));
+      last_state_seq = state.seq();
+      last_state_stamp = state.stamp_ns();
     }
     while (healths.take(health)) {
       const std::string service = health.service().to_string();
+      if (health.cycle_p99_us() > 0) {
+        CycleFigures& c = cycles[service];
+        c.p50 = health.cycle_p50_us();
+        c.p99 = std::max(c.p99, health.cycle_p99_us());
+      }
       if (service == "sequencer" && health.state().to_string() == "done") done = true;
       deadline_misses[service] = health.deadline_misses();
       incompatible_qos[service] = health.incompatible_qos();
@@ -163,18 +185,25 @@ struct Recorder::Impl {
     out["dt"] = dt;
     out["steps"] = rows.empty() ? 0 : static_cast<long long>(rows.rbegin()->first - start_seq);
     out["collisions"] = collisions;
-    out["min_distance"] = {{"value", min_distance}, {"pair", min_a_b},
-                           {"t", (static_cast<double>(min_seq) - static_cast<double>(start_seq)) * dt}};
+    out["min_distance"] = {
+        {"value", min_distance},
+        {"pair", min_a_b},
+        {"t", (static_cast<double>(min_seq) - static_cast<double>(start_seq)) * dt}};
     json p = json::array();
     for (const auto& [label, s] : pairs)
       if (s.min < 0.1)
-        p.push_back({{"pair", label}, {"min_distance", s.min}, {"activation", s.activation},
-                     {"engaged", s.engaged}, {"final_distance", s.final}});
+        p.push_back({{"pair", label},
+                     {"min_distance", s.min},
+                     {"activation", s.activation},
+                     {"engaged", s.engaged},
+                     {"final_distance", s.final}});
     out["pairs"] = p;
     json t = json::array();
     for (const auto& name : task_order) {
       const TaskStats& s = tasks[name];
-      t.push_back({{"name", name}, {"level", s.level}, {"initial_error", s.initial},
+      t.push_back({{"name", name},
+                   {"level", s.level},
+                   {"initial_error", s.initial},
                    {"final_error", s.final}});
     }
     out["tasks"] = t;
@@ -182,16 +211,32 @@ struct Recorder::Impl {
     for (const auto& [name, at] : steps_reached)
       reached.push_back({{"name", name}, {"t", at}});
     out["steps_reached"] = reached;
-    json transitions = json::array(), refused = json::array();
+    // Stack events as the controller reported them (sim's `transitions`), and every command's
+    // reply: accepted ones in `commands`, refused ones with their reason.
+    const auto scenarioTime = [&](std::uint64_t seq) {
+      return (static_cast<double>(seq) - static_cast<double>(start_seq)) * dt;
+    };
+    json transitions = json::array(), accepted = json::array(), refused = json::array();
+    for (const StackEvent& e : stack_events)
+      if (e.state_seq >=
+          start_seq)  // before the scenario: the warm-up (a resumption once frames flow)
+        transitions.push_back(
+            {{"t", scenarioTime(e.state_seq)}, {"event", e.event}, {"dq_jump", e.dq_jump}});
     for (const auto& id : reply_order) {
       const Reply& r = replies[id];
-      const double at = (static_cast<double>(r.state_seq) - static_cast<double>(start_seq)) * dt;
       if (r.accepted)
-        transitions.push_back({{"t", at}, {"request_id", id}});
+        accepted.push_back({{"t", scenarioTime(r.state_seq)}, {"request_id", id}});
       else
-        refused.push_back({{"t", at}, {"request_id", id}, {"reason", r.reason}});
+        refused.push_back(
+            {{"t", scenarioTime(r.state_seq)}, {"request_id", id}, {"reason", r.reason}});
     }
     out["transitions"] = transitions;
+    // The controller's safety changes, as sim's `safety` [{t, what}].
+    json safety_changes = json::array();
+    for (const auto& [seq, what] : safety_events)
+      if (seq >= start_seq) safety_changes.push_back({{"t", scenarioTime(seq)}, {"what", what}});
+    out["safety"] = safety_changes;
+    out["commands"] = accepted;
     out["refused_commands"] = refused;
     out["saturations"] = saturations;
     out["limited_steps"] = 0;
@@ -213,6 +258,21 @@ struct Recorder::Impl {
       if (key == "coast") out["coasted_states"] = std::stoll(value);  // no fresh command
     }
     out["latency_us"] = latency;
+    std::vector<double> jitter = period_jitter_us;
+    std::sort(jitter.begin(), jitter.end());
+    const auto jitterAt = [&](double fraction) {
+      return jitter.empty() ? 0.0
+                            : jitter[static_cast<std::size_t>(
+                                  fraction * static_cast<double>(jitter.size() - 1))];
+    };
+    out["period_jitter_us"] = {{"median", jitterAt(0.5)},
+                               {"p99", jitterAt(0.99)},
+                               {"max", jitterAt(1.0)},
+                               {"samples", jitter.size()}};
+    json cycle = json::object();
+    for (const auto& [service, c] : cycles)
+      cycle[service] = {{"p50", c.p50}, {"p99_worst", c.p99}};
+    out["cycle_us"] = cycle;  // each service's loop time, from its health reports
     long long misses = 0, incompatible = 0;
     for (const auto& [s, m] : deadline_misses)
       misses += static_cast<long long>(m);
@@ -305,6 +365,20 @@ struct Recorder::Impl {
   std::vector<std::string> task_order;
   std::map<std::string, Reply> replies;
   std::vector<std::string> reply_order;
+  struct StackEvent {
+    std::uint64_t state_seq;
+    std::string event;
+    double dq_jump;
+  };
+  std::vector<StackEvent> stack_events;
+  std::vector<std::pair<std::uint64_t, std::string>> safety_events;  // state seq, new state
+  std::uint64_t last_state_seq = 0;
+  std::int64_t last_state_stamp = 0;
+  std::vector<double> period_jitter_us;
+  struct CycleFigures {
+    double p50 = 0, p99 = 0;
+  };
+  std::map<std::string, CycleFigures> cycles;
   std::vector<std::pair<std::string, double>> steps_reached;
   std::map<std::uint64_t, long long> lag_histogram;
   std::map<std::string, std::uint64_t> deadline_misses, incompatible_qos;
@@ -319,9 +393,17 @@ struct Recorder::Impl {
 Recorder::Recorder(const LaunchOptions& options, const std::string& out_dir)
     : impl_(std::make_unique<Impl>(options, out_dir)) {}
 Recorder::~Recorder() = default;
-void Recorder::poll() { impl_->poll(); }
-bool Recorder::scenarioDone() const { return impl_->done; }
-bool Recorder::finish(const std::string& sequencer_log) { return impl_->finish(sequencer_log); }
-std::string Recorder::summaryText() const { return impl_->summary; }
+void Recorder::poll() {
+  impl_->poll();
+}
+bool Recorder::scenarioDone() const {
+  return impl_->done;
+}
+bool Recorder::finish(const std::string& sequencer_log) {
+  return impl_->finish(sequencer_log);
+}
+std::string Recorder::summaryText() const {
+  return impl_->summary;
+}
 
 }  // namespace clearance::cli

@@ -86,9 +86,13 @@ int run(const ct::ServiceArgs& args) {
     std::cerr << "clearance-controller: command '" << c.request_id().to_string() << "' "
               << (accepted ? "accepted" : "refused: " + reason) << "\n";
   };
+  std::string applied;  // this cycle's stack events, as `sim` names them
+  applied.reserve(1024);
   const auto applyNow = [&](const Pending& p) {
     try {
-      editor.apply(p.action, controller.time(), q, controller.kinematics());
+      const std::string event =
+          editor.apply(p.action, controller.time(), q, controller.kinematics());
+      if (!event.empty()) applied += (applied.empty() ? "" : "; ") + event;
       reply(p.command, true, "");
     } catch (const std::exception& e) {
       reply(p.command, false, e.what());
@@ -192,6 +196,13 @@ int run(const ct::ServiceArgs& args) {
     status.exact_pairs().clear();
     for (const cc::PairKey key : editor.exactPairs())
       status.exact_pairs().push_back(key);
+    const cc::StepReport& step = controller.report();
+    status.transition(!step.stack_changed ? std::string()
+                      : !applied.empty()  ? applied.substr(0, 255)
+                      : step.rows_changed ? std::string("constraint row")
+                                          : std::string("resume"));
+    status.dq_jump(step.stack_changed ? step.dq_jump : 0.0);
+    applied.clear();
     status_writer.write(status);
 
     const double cycle_us = static_cast<double>(ct::monotonicNs() - t0) * 1e-3;

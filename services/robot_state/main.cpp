@@ -142,21 +142,25 @@ int run(const ct::ServiceArgs& args) {
       robot.step(v, dt);
     } else {
       if (have_command && latest.v().size() != static_cast<std::size_t>(model.nv)) ++refused;
-      ++coasting;
+      if (have_command) ++coasting;  // states before the first command are not a coast
       robot.coast(dt);
     }
     ++seq;
     publish();
     stats.add(static_cast<double>(ct::monotonicNs() - t0) * 1e-3);
-    std::string detail;
-    if (health.due() && latency.count() > 0)
-      detail = "p50 " + std::to_string(latency.quantile(0.5)) + " p99 " +
-               std::to_string(latency.quantile(0.99)) + " max " + std::to_string(latency.max()) +
-               " n " + std::to_string(latency.count()) + " coast " + std::to_string(coasting);
-    health.tick(
-        "running", stats, deadline_misses,
-        states.incompatibleQos() + commands.incompatibleQos() + description.incompatibleQos(),
-        detail);
+    // The detail is built only when the report is due; tick() then publishes (time only grows,
+    // so it is still due): a report never goes out without its latency line.
+    if (health.due()) {
+      std::string detail;
+      if (latency.count() > 0)
+        detail = "p50 " + std::to_string(latency.quantile(0.5)) + " p99 " +
+                 std::to_string(latency.quantile(0.99)) + " max " + std::to_string(latency.max()) +
+                 " n " + std::to_string(latency.count()) + " coast " + std::to_string(coasting);
+      health.tick(
+          "running", stats, deadline_misses,
+          states.incompatibleQos() + commands.incompatibleQos() + description.incompatibleQos(),
+          detail);
+    }
   }
   return 0;
 }

@@ -35,3 +35,9 @@ add_executable(clearance_control_bench control_bench.cpp)
 target_link_libraries(clearance_control_bench PRIVATE clearance_sequencer clearance_test_support
   clearance_warnings)
 # --- end clearance_control_bench
+
+# --- clearance_dds_round_trip: the raw two-process round trip of robot_state -> joint_command
+# against clearance_transport_echo, and the sender's period jitter (deploy/measure_latency.sh).
+add_executable(clearance_dds_round_trip dds_round_trip.cpp)
+target_link_libraries(clearance_dds_round_trip PRIVATE clearance_transport clearance_warnings)
+# --- end clearance_dds_round_trip

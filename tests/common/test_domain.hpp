@@ -14,7 +14,7 @@ namespace clearance::testing {
 ///   1-19   tests/unit/transport (transport_test.cpp, transport_alloc_test.cpp)
 ///   20-29  tests/integration (transport_echo_test.cpp)
 ///   30-49  tests/integration (launch 30, task commands 31, obstacle world 32, faults 33, 34, 36,
-///          Cyclone client 35)
+///          Cyclone client 35, launch with malformed commands 37)
 /// The domain is $CLEARANCE_TEST_DOMAIN_BASE (default 100; another base moves a whole run, e.g.
 /// two checkouts testing on one host) + `index`, wrapped into 1..232 (232: the highest domain
 /// whose ports fit the RTPS port mapping; 0 stays for real deployments). `index` >= 1.

@@ -11,11 +11,18 @@ target_compile_definitions(clearance_transport_echo_test PRIVATE
   CLEARANCE_TRANSPORT_ECHO="$<TARGET_FILE:clearance_transport_echo>")
 add_dependencies(clearance_transport_echo_test clearance_transport_echo)
 
+# Another DDS app of the launch test: malformed task commands and a non-unit quaternion.
+add_executable(clearance_bad_commands bad_commands.cpp)
+target_link_libraries(clearance_bad_commands PRIVATE clearance_transport clearance_warnings)
+
 # The four services through `clearance launch`.
 clearance_add_gtest(clearance_launch_test SOURCES launch_test.cpp LIBS nlohmann_json::nlohmann_json
   PROPERTIES RUN_SERIAL TRUE)
+target_compile_definitions(clearance_launch_test PRIVATE
+  CLEARANCE_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  CLEARANCE_BAD_COMMANDS="$<TARGET_FILE:clearance_bad_commands>")
 add_dependencies(clearance_launch_test clearance clearance-robot-state clearance-proximity
-  clearance-controller clearance-sequencer)
+  clearance-controller clearance-sequencer clearance_bad_commands)
 
 # The services as child processes of the test (service_harness.hpp): task commands, the
 # obstacle world, faults (kill -9).

@@ -1,30 +1,167 @@
 // The distributed system as four real processes, through `clearance launch --record`: the ball
-// scenario succeeds without collision and tells the story of `clearance sim --proximity-lag 1`
-// (the same steps in the same order within 2 cycles, per-pair distances within
-// 2 mm + 2·dt·max|δ̇| aligned by scenario time). Each test runs on its own DDS domain with the
-// loopback profiles (config/qos/test.xml) and cleans Fast DDS's shared memory afterwards.
+// scenario succeeds without collision and follows `clearance sim --proximity-lag 1`:
+//  - the same `steps_reached` and `transitions` (the controller's stack events: commands,
+//    constraint rows, resumptions) in the same order, each within 2 cycles;
+//  - every frame's watched distance within 2 mm + 2·dt·max|δ̇| of the in-process run's, aligned
+//    by state sequence (scenario time = (state seq − start seq)·dt in both), through the hold
+//    and the start of the return swing; within 2 cm after it (see expectFollowsSim for why);
+//  - the record keeps a histogram of the proximity lag.
+// A second run has another DDS app send malformed task commands (NaN, infinity, unknown names,
+// levels and gains out of range, a duplicate) and an obstacle with a non-unit quaternion
+// mid-motion: each is refused with its reason, and the run still follows the clean one.
+// Each test runs on its own DDS domain with the loopback profiles (config/qos/test.xml) and
+// cleans Fast DDS's shared memory afterwards.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
-#include "shared_data.hpp"
-#include "test_domain.hpp"
+#include "service_harness.hpp"
 
 namespace clearance {
 namespace {
 
 using nlohmann::json;
-constexpr double kDt = 0.005;
 
-std::string environmentFor(int domain) {
-  return "CLEARANCE_DOMAIN_ID=" + std::to_string(domain) +
-         " CLEARANCE_QOS_PROFILES=" + testing::testQosProfiles() + " ";
+constexpr double kDt = 0.005;  // humanoid.yaml: control.rate_hz 200
+const char* const kWatched = "distance:right_gripper / ball";
+
+std::string deploymentPath() {
+  return testing::sourceDir() + "/config/deployments/humanoid.yaml";
+}
+std::string scenarioPath() {
+  return testing::sourceDir() + "/config/scenarios/ball_obstacle.yaml";
+}
+
+/// The in-process reference run, once per test program.
+struct SimRun {
+  json summary;
+  std::map<long, double> distance;  // step -> watched distance
+  double max_rate = 0;              // max |δ̇| (m/s)
+};
+const SimRun& simRun() {
+  static const SimRun run = [] {
+    SimRun r;
+    const std::string out = testing::makeTempDir("launch-ball-sim");
+    const auto sim =
+        testing::runCommand(testing::cli() + " sim --quiet --config " + deploymentPath() +
+                            " --scenario " + scenarioPath() + " --proximity-lag 1 --out " + out);
+    if (sim.exit_code != 0) return r;
+    r.summary = json::parse(sim.output);
+    double previous = std::nan("");
+    for (const auto& row : testing::readCsv(out + "/timeseries.csv")) {
+      const double d = std::stod(row.at(kWatched));
+      if (std::isfinite(previous)) r.max_rate = std::max(r.max_rate, std::abs(d - previous) / kDt);
+      previous = d;
+      r.distance[std::lround(std::stod(row.at("time")) / kDt)] = d;
+    }
+    return r;
+  }();
+  return run;
+}
+
+/// The distributed record `out` follows the in-process run (the criteria at the top).
+///
+/// Two things the in-process run does not model end the comparison, and are printed:
+///  - a safety stop. This 2-core VM stalls a whole core for up to 16 ms every few tens of seconds
+///    (cyclictest, idle, SCHED_FIFO 90: p99 0.33 ms, max 16 ms); a stall longer than the
+///    staleness bound (3 states, 15 ms) makes the controller stop smoothly and resume, as it must.
+///    Before a stop everything is compared; after it, only that the run succeeds.
+///  - the return swing's release of the ball. The scalar form's row (eq. 14-16) is
+///    J' = Σ (δ_i − α) ∇δ_i / √V: as the pairs it holds settle at α, its direction is a ratio of
+///    vanishing depths, so inputs that differ in the last bits (the distributed run's occasional
+///    frame fresher than sim's lag of 1, a few % of the cycles) give directions that differ by
+///    O(1). The hold and the swing itself are compared to the tolerance; from the swing on,
+///    within 2 cm (up to 1.4 cm seen).
+void expectFollowsSim(const std::string& out) {
+  const SimRun& sim = simRun();
+  ASSERT_FALSE(sim.summary.is_null()) << "clearance sim failed";
+  std::ifstream in(out + "/summary.json");
+  ASSERT_TRUE(in.good()) << "no summary in " << out;
+  const json d = json::parse(in);
+  EXPECT_TRUE(d["success"].get<bool>()) << d.dump(2);
+  EXPECT_EQ(d["collisions"].get<int>(), 0);
+  EXPECT_GT(d["frames"].get<int>(), 1000);
+  EXPECT_FALSE(d["proximity_lag_histogram"].empty());
+  std::cout << "[ launch ] latency " << d["latency_us"].dump() << ", lag "
+            << d["proximity_lag_histogram"].dump() << ", deadline misses " << d["deadline_misses"]
+            << ", coasted states " << d["coasted_states"] << ", max_dq_step " << d["max_dq_step"]
+            << ", safety " << d["safety"].dump() << "\n";
+
+  // The first safety stop, if any (the safety list starts with the state at the start).
+  double stop_t = std::numeric_limits<double>::infinity();
+  for (const auto& e : d["safety"])
+    if (e["what"].get<std::string>().rfind("running", 0) != 0) {
+      stop_t = e["t"].get<double>();
+      std::cout << "[ launch ] safety stop at t = " << stop_t << " s (" << e["what"]
+                << "): compared up to it\n";
+      break;
+    }
+
+  const json& s = sim.summary;
+  const double two_cycles = 2 * kDt + 1e-9;
+  ASSERT_EQ(d["steps_reached"].size(), s["steps_reached"].size()) << d["steps_reached"].dump();
+  for (std::size_t i = 0; i < s["steps_reached"].size(); ++i) {
+    EXPECT_EQ(d["steps_reached"][i]["name"], s["steps_reached"][i]["name"]);
+    EXPECT_NEAR(d["steps_reached"][i]["t"].get<double>(), s["steps_reached"][i]["t"].get<double>(),
+                two_cycles);
+  }
+  // The transitions before the stop: sim's, in order, each within 2 cycles. One more is
+  // allowed, a constraint row released after sim's last event (the ball's row, see above).
+  std::vector<json> ours, theirs;
+  for (const auto& e : d["transitions"])
+    if (e["t"].get<double>() < stop_t) ours.push_back(e);
+  for (const auto& e : s["transitions"])
+    if (e["t"].get<double>() < stop_t) theirs.push_back(e);
+  const std::string both =
+      "distributed " + d["transitions"].dump() + "\nsim " + s["transitions"].dump();
+  ASSERT_GE(ours.size(), theirs.size()) << both;
+  for (std::size_t i = 0; i < theirs.size(); ++i) {
+    EXPECT_EQ(ours[i]["event"], theirs[i]["event"]) << i << ": " << both;
+    EXPECT_NEAR(ours[i]["t"].get<double>(), theirs[i]["t"].get<double>(), two_cycles) << both;
+  }
+  EXPECT_LE(ours.size(), theirs.size() + 1) << both;
+  if (ours.size() > theirs.size()) {
+    EXPECT_EQ(ours.back()["event"], "constraint row") << both;
+    std::cout << "[ launch ] one more transition than sim: " << ours.back().dump() << "\n";
+  }
+
+  // Every frame before the stop, aligned by state sequence.
+  const double return_t = s["steps_reached"].back()["t"].get<double>();
+  const double tolerance = 2e-3 + 2 * kDt * sim.max_rate;
+  double worst_hold = 0, worst_after = 0, worst_t = 0;
+  int compared = 0, outside = 0;
+  for (const auto& row : testing::readCsv(out + "/timeseries.csv")) {
+    // The frame carries exact pairs only: beyond activation + proximity's margin the ball pair
+    // is not in it (the record writes nan).
+    if (row.at(kWatched).empty() || !std::isfinite(std::stod(row.at(kWatched)))) continue;
+    const double t = std::stod(row.at("time"));
+    if (t >= stop_t) break;
+    const auto it = sim.distance.find(std::lround(t / kDt));
+    if (it == sim.distance.end()) continue;
+    const double diff = std::abs(std::stod(row.at(kWatched)) - it->second);
+    ++compared;
+    if (t < return_t + 0.1) {  // the hold, and the start of the swing
+      if (!(diff <= tolerance)) ++outside;
+      if (!(diff <= worst_hold)) worst_hold = diff, worst_t = t;
+    } else {
+      worst_after = std::max(worst_after, diff);
+      EXPECT_LE(diff, 0.02) << "at t = " << t;
+    }
+  }
+  std::cout << "[ launch ] " << compared
+            << " frames aligned by state seq; to t = " << return_t + 0.1
+            << " s the worst difference is " << worst_hold << " m at t = " << worst_t
+            << " s (tolerance " << tolerance << " m = 2 mm + 2 dt max|ddelta/dt|, max "
+            << sim.max_rate << " m/s); after it " << worst_after << " m\n";
+  if (std::isinf(stop_t)) {
+    EXPECT_GT(compared, 600);
+  }
+  EXPECT_EQ(outside, 0) << "frames beyond the tolerance; worst " << worst_hold
+                        << " m at t = " << worst_t;
 }
 
 class Launch : public ::testing::Test {
@@ -33,81 +170,57 @@ class Launch : public ::testing::Test {
 };
 
 TEST_F(Launch, BallScenarioAsFourProcessesFollowsTheInProcessRun) {
-  const std::string deployment = testing::sourceDir() + "/config/deployments/humanoid.yaml";
-  const std::string scenario = testing::sourceDir() + "/config/scenarios/ball_obstacle.yaml";
   const std::string out = testing::makeTempDir("launch-ball");
-  const auto run = testing::runCommand(environmentFor(testing::testDomain(30)) + testing::cliPath() +
-                                       " launch --config " + deployment + " --scenario " +
-                                       scenario + " --record " + out + " --timeout 120",
+  const auto run = testing::runCommand(testing::shellEnv(testing::testDomain(30)) + testing::cli() +
+                                           " launch --config " + deploymentPath() + " --scenario " +
+                                           scenarioPath() + " --record " + out + " --timeout 120",
                                        true);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  std::ifstream in(out + "/summary.json");
-  ASSERT_TRUE(in.good()) << "no summary in " << out;
-  const json d = json::parse(in);
-  EXPECT_TRUE(d["success"].get<bool>()) << d.dump(2);
-  EXPECT_EQ(d["collisions"].get<int>(), 0);
-  EXPECT_GT(d["frames"].get<int>(), 1000);
+  expectFollowsSim(out);
+  const json d = json::parse(testing::readFile(out + "/summary.json"));
   EXPECT_TRUE(d["refused_commands"].empty()) << d["refused_commands"].dump();
-  EXPECT_FALSE(d["proximity_lag_histogram"].empty());
-  std::cout << "[ launch ] latency " << d["latency_us"].dump() << ", lag "
-            << d["proximity_lag_histogram"].dump() << ", deadline misses "
-            << d["deadline_misses"] << ", max_dq_step " << d["max_dq_step"] << "\n";
+}
 
-  // The in-process run with the lag the distributed run has.
-  const std::string sim_out = testing::makeTempDir("launch-ball-sim");
-  const auto sim = testing::runCommand(testing::cliPath() + " sim --quiet --config " +
-                                       deployment + " --scenario " + scenario +
-                                       " --proximity-lag 1 --out " + sim_out);
-  ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  const json s = json::parse(sim.output);
-  ASSERT_EQ(d["steps_reached"].size(), s["steps_reached"].size());
-  for (std::size_t i = 0; i < s["steps_reached"].size(); ++i) {
-    EXPECT_EQ(d["steps_reached"][i]["name"], s["steps_reached"][i]["name"]);
-    EXPECT_NEAR(d["steps_reached"][i]["t"].get<double>(), s["steps_reached"][i]["t"].get<double>(),
-                2 * kDt + 1e-9);
+TEST_F(Launch, MalformedCommandsFromAnotherAppAreRefusedAndChangeNothing) {
+  const int domain = testing::testDomain(37);
+  const std::string out = testing::makeTempDir("launch-ball-bad");
+  testing::Child launch;
+  ASSERT_TRUE(launch.start({testing::cli(), "launch", "--config", deploymentPath(), "--scenario",
+                            scenarioPath(), "--record", out, "--timeout", "120"},
+                           domain, out + "/launch.log"));
+  // The app starts once the hand is moving (the reach task is in the stack).
+  const auto bad =
+      testing::runCommand(testing::shellEnv(domain) + CLEARANCE_BAD_COMMANDS + " " +
+                          testing::testQosProfiles() + " " + std::to_string(domain) + " reach");
+  const int launched = launch.wait(std::chrono::seconds(120));
+  ASSERT_EQ(launched, 0) << testing::readFile(out + "/launch.log");
+  ASSERT_EQ(bad.exit_code, 0) << bad.output;
+
+  const std::map<std::string, std::string> expected = {
+      {"bad-type", "unknown task type 'teleport'"},
+      {"bad-frame", "'tail' is neither a role"},
+      {"bad-pair", "'unicorn' is not a role or link with a collision body"},
+      {"bad-nan-gain", "finite"},
+      {"bad-inf-target", "finite"},
+      {"bad-level", "level 9 is beyond the maximum"},
+      {"bad-zero-gain", "expected > 0"},
+      {"bad-negative-gain", "gain"},
+      {"bad-duplicate", "a task named 'posture' is in the stack"},
+  };
+  for (const auto& [id, reason] : expected) {
+    const auto at = bad.output.find("REPLY " + id + " ");
+    ASSERT_NE(at, std::string::npos) << id << " got no reply:\n" << bad.output;
+    const std::string line = bad.output.substr(at, bad.output.find('\n', at) - at);
+    EXPECT_NE(line.find(" refused "), std::string::npos) << line;
+    EXPECT_NE(line.find(reason), std::string::npos) << "expected '" << reason << "' in: " << line;
   }
-  // Watched distances, aligned by scenario time.
-  const auto a = testing::readCsv(out + "/timeseries.csv"), b = testing::readCsv(sim_out + "/timeseries.csv");
-  const std::string column = "distance:right_gripper / ball";
-  std::map<long, double> sim_d;
-  double max_rate = 0, previous = std::nan("");
-  for (const auto& row : b) {
-    const double dist = std::stod(row.at(column));
-    if (std::isfinite(previous)) max_rate = std::max(max_rate, std::abs(dist - previous) / kDt);
-    previous = dist;
-    sim_d[std::lround(std::stod(row.at("time")) / kDt)] = dist;
-  }
-  const double tolerance = 2e-3 + 2 * kDt * max_rate;
-  // The two runs agree to the tolerance frame by frame, except where the distributed one had a
-  // scheduling hiccup: a command later than half a period makes robot-state coast a step, and the
-  // trajectories then differ for a while (up to 9 mm was seen on this 2-core machine under a
-  // parallel build). After the return swing, the release of the ball's constraint row (a dwell
-  // timer) can also fall one cycle apart (up to 1.5 cm). So: 99 % of the frames before the
-  // return within the tolerance, every frame within 2 cm; the worst is printed.
-  const double return_t = s["steps_reached"].back()["t"].get<double>();
-  std::vector<double> hold;
-  double worst_all = 0;
-  int compared = 0;
-  for (const auto& row : a) {
-    const double t = std::stod(row.at("time"));
-    const auto it = sim_d.find(std::lround(t / kDt));
-    if (it == sim_d.end() || row.at(column).empty()) continue;
-    const double dist = std::stod(row.at(column));
-    if (!std::isfinite(dist) || !std::isfinite(it->second) || it->second > 0.2) continue;
-    const double diff = std::abs(dist - it->second);
-    worst_all = std::max(worst_all, diff);
-    if (t < return_t) hold.push_back(diff);
-    ++compared;
-  }
-  ASSERT_GT(hold.size(), 200u);
-  std::sort(hold.begin(), hold.end());
-  const double p99 = hold[hold.size() * 99 / 100], worst_hold = hold.back();
-  std::cout << "[ launch ] " << compared << " aligned frames; before the return swing p99 "
-            << p99 << " m, worst " << worst_hold << " m; over the run worst " << worst_all
-            << " m (tolerance " << tolerance << ")\n";
-  EXPECT_GT(compared, 500);
-  EXPECT_LE(p99, tolerance);
-  EXPECT_LE(worst_all, 0.02);
+  EXPECT_NE(bad.output.find("OBSTACLE bad_quaternion absent"), std::string::npos) << bad.output;
+
+  const json d = json::parse(testing::readFile(out + "/summary.json"));
+  EXPECT_EQ(d["refused_commands"].size(), expected.size()) << d["refused_commands"].dump();
+  for (const auto& t : d["tasks"])
+    EXPECT_EQ(expected.count(t["name"].get<std::string>()), 0u) << t.dump();
+  expectFollowsSim(out);
 }
 
 }  // namespace

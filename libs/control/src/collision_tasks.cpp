@@ -35,6 +35,12 @@ double taskVelocity(const TaskContext& c, const Eigen::Ref<const Eigen::VectorXd
 /// brakingRate's smoother, projected rate applies while it stops the pair in time; alone, it let
 /// JVRC-1's wrist fall 2.3 mm below α when the pull re-engaged it. `g1` is ‖∇δ‖₁ of the row.
 constexpr double kPenetrationSlack = 1e-3;  // m
+/// The scalar form's row lets go once V = 0 has held this long (s). Its regulation −(λ/2)√V
+/// (eq. 16) brings a pair held at α there from below, only asymptotically: 1e-16 m inside α
+/// after a few seconds. A perturbation in the last bits (in the distributed run, the occasional
+/// frame fresher than the lag the in-process run models) puts it on α for a cycle; released
+/// there, the row was pushed straight back, and the two runs of one scenario parted by 1.4 cm.
+constexpr double kScalarLeaveConfirm = 0.05;
 double safeBrakingRate(double rate, double regulation, double offset, double distance,
                        double activation, double g1, double max_acceleration, double dt) {
   const double v = -(regulation + offset);
@@ -52,7 +58,7 @@ CollisionTask::CollisionTask(std::string name, int nv, int pair_capacity, Settin
       settings_(std::move(settings)),
       nv_(nv),
       pairs_(settings_.form == Form::Scalar ? 0 : settings_.rows, pair_capacity),
-      scalar_(1, 1),
+      scalar_(1, 1, kScalarLeaveConfirm),
       scalar_direction_(Eigen::VectorXd::Zero(nv)),
       filter_(static_cast<std::size_t>(pair_capacity), 1) {
   candidates_.reserve(static_cast<std::size_t>(pair_capacity));
@@ -71,8 +77,10 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     const DistanceSample& s = c.samples[i];
     if (s.pair >= filter_.size() || !filter_[s.pair]) continue;
     const bool usable = s.exact && s.gradient != nullptr;
-    if (!pairs_.update(s.pair, usable && s.distance < s.activation,
-                       s.distance > s.activation + 0.5 * settings_.release, c.time, !usable))
+    if (!pairs_.update(
+            s.pair,
+            usable && s.distance<s.activation, s.distance> s.activation + 0.5 * settings_.release,
+            c.time, !usable))
       continue;
     ++active_count_;
     if (s.distance < s.activation)

@@ -4,11 +4,13 @@
 
 namespace clearance::control {
 
-ConstraintRows::ConstraintRows(int rows, int keys)
+ConstraintRows::ConstraintRows(int rows, int keys, double leave_confirm)
     : state_(static_cast<std::size_t>(keys), kInactive),
       since_(static_cast<std::size_t>(keys), 0.0),
       released_at_(static_cast<std::size_t>(keys), -1e9),
       dwell_(static_cast<std::size_t>(keys), kMinDwell),
+      leaving_since_(static_cast<std::size_t>(keys), -1.0),
+      leave_confirm_(leave_confirm),
       row_of_(static_cast<std::size_t>(keys), -1),
       key_of_(static_cast<std::size_t>(rows), kNone),
       offset_(static_cast<std::size_t>(rows), 0.0) {}
@@ -22,8 +24,15 @@ bool ConstraintRows::update(std::uint32_t key, bool enter, bool leave, double ti
     dwell_[key] = time - released_at_[key] < kChatterWindow ? std::min(2 * dwell_[key], kMaxDwell)
                                                             : kMinDwell;
   }
-  if (s == kActive && (lost || (leave && time - since_[key] >= dwell_[key]))) {
+  double& leaving = leaving_since_[key];
+  if (s != kActive || !leave)
+    leaving = -1.0;
+  else if (leaving < 0.0)
+    leaving = time;
+  const bool confirmed = leaving >= 0.0 && time - leaving >= leave_confirm_ - 1e-9;
+  if (s == kActive && (lost || (confirmed && time - since_[key] >= dwell_[key]))) {
     released_at_[key] = time;
+    leaving = -1.0;
     s = kInactive;
     if (row_of_[key] >= 0) {
       key_of_[static_cast<std::size_t>(row_of_[key])] = kNone;

@@ -40,7 +40,7 @@ constexpr TopicQos kTable[] = {
     {"task_command",        true,     false,     32,    0,        0,         false},
     {"sequencer_command",   true,     false,     8,     0,        0,         false},
     {"controller_status",   true,     false,     8,     0,        0,         true},
-    {"health",              false,    false,     1,     0,        0,         false},
+    {"health",              false,    false,     8,     0,        0,         false},  // 4 services, one instance
 };
 // clang-format on
 

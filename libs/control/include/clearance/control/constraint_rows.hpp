@@ -20,16 +20,21 @@ namespace clearance::control {
 
 class ConstraintRows {
  public:
-  ConstraintRows(int rows, int keys);
+  /// `leave_confirm` (s): how long `leave` must hold without a break before a release (0: the
+  /// first cycle it holds, once the dwell is over).
+  ConstraintRows(int rows, int keys, double leave_confirm = 0.0);
 
   /// Hysteresis per key: an inactive key activates when `enter`, an active one releases when
-  /// `leave` and it has been held for its dwell time. Returns whether the key is active now.
+  /// `leave` has held for the leave confirmation without a break and the key has been active for
+  /// its dwell time. Returns whether the key is active now.
   /// Releasing frees the key's row. `time` is the controller clock (s).
   ///
   /// The dwell is the equality task's way out (METHOD.md §5: it holds a constraint at its
   /// threshold and can block lower tasks): a released key that lower tasks push straight back
   /// would chatter, so each re-activation within kChatterWindow of a release doubles the key's
   /// dwell (from kMinDwell up to kMaxDwell); a key left alone for longer starts again at kMinDwell.
+  /// A leave confirmation makes the release a property of the motion, not of one sample (the
+  /// scalar form's row uses it: see CollisionTask).
   /// `lost`: the key has no usable data this cycle (a pair without an exact sample): it is
   /// released at once, whatever its dwell, since its row has nothing left to hold.
   bool update(std::uint32_t key, bool enter, bool leave, double time, bool lost = false) noexcept;
@@ -84,6 +89,8 @@ class ConstraintRows {
   static constexpr std::uint32_t kNone = 0xffffffffu;
   std::vector<char> state_;                          ///< by key
   std::vector<double> since_, released_at_, dwell_;  ///< by key (s)
+  std::vector<double> leaving_since_;                ///< by key (s); < 0: not leaving
+  double leave_confirm_;                             ///< s
   std::vector<int> row_of_;                          ///< by key
   std::vector<std::uint32_t> key_of_;                ///< by row
   std::vector<double> offset_;                       ///< by row
