@@ -1,5 +1,6 @@
 // clearance sim --config DEPLOYMENT.yaml [--scenario FILE] [--out DIR] [--no-avoidance]
-//               [--proximity-lag N] [--transition plain|joint|task] [--event NAME@T]... [--json]
+//               [--proximity-lag N] [--transition plain|joint|task] [--event NAME@T]...
+//               [--volumes stpbv|hull] [--json]
 // Runs a scenario in one process with a fixed time step: the simulated robot, proximity, the
 // controller and the sequencer. Progress on stderr; the summary JSON on stdout. Exit 0 when the
 // scenario's success clauses hold, 1 when it ran but did not succeed, 2 on bad input.
@@ -14,7 +15,7 @@ namespace {
 
 int runSim(const std::vector<std::string>& argv) {
   const Args args(argv, {"no-avoidance", "json", "quiet"},
-                  {"config", "scenario", "out", "proximity-lag", "transition", "event"});
+                  {"config", "scenario", "out", "proximity-lag", "transition", "event", "volumes"});
   sequencer::SimOptions options;
   options.deployment = args.require("config");
   options.scenario = args.get("scenario").value_or("");
@@ -28,6 +29,9 @@ int runSim(const std::vector<std::string>& argv) {
     options.proximity_lag = static_cast<int>(n);
   }
   options.transition = args.get("transition").value_or("");
+  options.volumes = args.get("volumes").value_or("");
+  if (!options.volumes.empty() && options.volumes != "stpbv" && options.volumes != "hull")
+    throw UsageError("--volumes: expected stpbv or hull, got '" + options.volumes + "'");
   for (const std::string& e : args.all("event")) {
     const auto at = e.rfind('@');
     if (at == std::string::npos || at == 0)

@@ -217,8 +217,17 @@ ObstacleConfig readObstacle(const YamlReader& in, const YAML::Node& node, int in
 
 void readProximity(const YamlReader& in, const YAML::Node& node, ProximityConfig& out) {
   in.onlyKeys(node, "proximity",
-              {"radii", "overrides", "activation_distance", "monitoring_distance", "cache", "pairs",
-               "obstacles", "max_obstacles"});
+              {"volumes", "radii", "overrides", "activation_distance", "monitoring_distance",
+               "cache", "pairs", "obstacles", "max_obstacles"});
+  if (const auto v = node["volumes"]) {
+    const std::string value = in.text(v, "proximity.volumes");
+    if (value == "stpbv")
+      out.volumes = ProximityConfig::Volumes::StpBv;
+    else if (value == "hull")
+      out.volumes = ProximityConfig::Volumes::Hull;
+    else
+      in.fail(v, "proximity.volumes", "'" + value + "': expected stpbv or hull");
+  }
   if (const auto r = node["radii"]) out.radii = readRadii(in, r, "proximity.radii", out.radii);
   if (const auto o = node["overrides"]) {
     if (!o.IsMap()) in.fail(o, "proximity.overrides", "expected a mapping LINK: {r, R}");

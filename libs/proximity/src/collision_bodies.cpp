@@ -112,7 +112,17 @@ std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& r
     if (body.radii.R != requested.R && body.note.empty())
       body.note =
           "R enlarged from " + std::to_string(requested.R) + " to " + std::to_string(body.radii.R);
-    body.bound = body.volume->boundingSphere();
+    body.bound = body.volume->boundingSphere();  // contains the hull too: the broad phase holds
+    if (config.volumes == ProximityConfig::Volumes::Hull) {
+      try {
+        body.shape = std::make_shared<const geometry::ConvexPolytope>(
+            geometry::ConvexPolytope::fromPoints(geometry.points));
+      } catch (const std::exception& e) {
+        throw ConfigError("body '" + geometry.link + "': cannot build its hull: " + e.what());
+      }
+    } else {
+      body.shape = body.volume;
+    }
     bodies.push_back(std::move(body));
   }
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

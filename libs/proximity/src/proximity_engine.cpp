@@ -12,7 +12,10 @@ ProximityModel::ProximityModel(std::vector<CollisionBody> bodies, PairSet pairs,
       pairs_(std::move(pairs)),
       nv_(nv),
       max_obstacles_(max_obstacles),
-      settings_(settings) {}
+      settings_(settings) {
+  for (CollisionBody& b : bodies_)
+    if (!b.shape) b.shape = b.volume;  // bodies built by hand: their STP-BV
+}
 
 int ProximityModel::bodyIndex(const std::string& link) const {
   for (int i = 0; i < static_cast<int>(bodies_.size()); ++i)
@@ -118,7 +121,7 @@ void computeProximity(const ProximityModel& model, const model::Model& robot,
     PairResult& out = data.self_pairs[k];
     const CollisionBody& a = bodies[out.body_a];
     const CollisionBody& b = bodies[out.body_b];
-    evaluatePair(model, robot, kin, *a.volume, data.body_pose[out.body_a], a.link_index, *b.volume,
+    evaluatePair(model, robot, kin, *a.shape, data.body_pose[out.body_a], a.link_index, *b.shape,
                  data.body_pose[out.body_b], b.link_index, data.self_caches[k], out, data,
                  data.always_exact[k] != 0);
     if (out.distance < data.min_distance) data.min_distance = out.distance;
@@ -152,7 +155,7 @@ void computeProximity(const ProximityModel& model, const model::Model& robot,
       out.body_b = -1;
       out.obstacle = slot;
       out.activation_distance = o->activation_distance;
-      evaluatePair(model, robot, kin, *bodies[i].volume, data.body_pose[i], bodies[i].link_index,
+      evaluatePair(model, robot, kin, *bodies[i].shape, data.body_pose[i], bodies[i].link_index,
                    *o->shape, pose_o, o->link, cache, out, data, false);
       if (out.distance < data.min_distance) data.min_distance = out.distance;
     }

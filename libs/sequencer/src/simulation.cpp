@@ -100,8 +100,8 @@ class Run {
     try {
       event = editor_->apply(a, t, q_, *kinematics_);
     } catch (const std::invalid_argument& e) {
-      throw config::ConfigError(scenario_.path + ":" + std::to_string(a.line ? a.line : a.task.line) +
-                                ": " + e.what());
+      throw config::ConfigError(scenario_.path + ":" +
+                                std::to_string(a.line ? a.line : a.task.line) + ": " + e.what());
     }
     if (!event.empty()) noteStackEvent(event);
     // Pairs that distance tasks name are computed exactly every cycle (never culled).
@@ -161,6 +161,7 @@ class Run {
   std::vector<std::string> task_order_;
   std::map<control::PairKey, SimResult::PairStats> pair_stats_;
   std::map<control::PairKey, double> previous_distance_, crossing_time_;
+  std::map<control::PairKey, Eigen::VectorXd> previous_gradient_;
   std::vector<double> solver_us_, proximity_us_;
   Eigen::VectorXd last_command_;
   double last_dq_step_ = 0.0;
@@ -366,6 +367,12 @@ void Run::record(double t, const control::ProximityInput& fresh) {
         p.return_time = t - crossing_time_[s.pair];
     }
     previous_distance_[s.pair] = s.distance;
+    // The gradient's change per step (Fig. 4: continuous for STP-BVs, jumps for polyhedra).
+    auto& g = previous_gradient_[s.pair];
+    const Eigen::VectorXd now = s.gradientVector(nv);
+    if (g.size() == now.size())
+      p.max_gradient_step = std::max(p.max_gradient_step, (now - g).norm());
+    g = now;
     if (s.distance < result_.min_distance.value) {
       result_.min_distance.value = s.distance;
       result_.min_distance.t = t;
@@ -462,7 +469,13 @@ void Run::finish() {
 }  // namespace
 
 SimResult runSimulation(const SimOptions& options) {
-  const config::DeploymentConfig deployment = config::loadDeploymentConfig(options.deployment);
+  config::DeploymentConfig deployment = config::loadDeploymentConfig(options.deployment);
+  if (options.volumes == "hull")
+    deployment.proximity.volumes = config::ProximityConfig::Volumes::Hull;
+  else if (options.volumes == "stpbv")
+    deployment.proximity.volumes = config::ProximityConfig::Volumes::StpBv;
+  else if (!options.volumes.empty())
+    throw config::ConfigError("--volumes: '" + options.volumes + "': expected stpbv or hull");
   Run run(options, deployment);
   return run.run();
 }

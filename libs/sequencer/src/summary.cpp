@@ -26,6 +26,7 @@ std::string summaryJson(const SimResult& r, bool with_timing) {
                      {"engaged", p.engaged},
                      {"crossing_speed", p.crossing_speed},
                      {"crossing_gradient_l1", p.crossing_gradient},
+                     {"max_gradient_step", p.max_gradient_step},
                      {"min_after_crossing", p.engaged ? json(p.min_after_crossing) : json(nullptr)},
                      {"return_time", p.return_time >= 0 ? json(p.return_time) : json(nullptr)},
                      {"final_distance", p.final_distance}});

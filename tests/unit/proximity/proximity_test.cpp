@@ -145,6 +145,37 @@ TEST(ProximityCycle, BroadPhaseBoundsAreLowerBoundsAndObstaclesMove) {
   EXPECT_THROW(setup.obstacles->remove("ball"), ConfigError);
 }
 
+// proximity.volumes: hull runs the same pairs on the links' polyhedral hulls. Each hull lies in
+// its STP-BV (hull ⊕ ball(r) ⊂ STP-BV), so no pair is closer with hulls, and at most r + sagitta
+// farther per body (here r + the sagitta of R over a link: a few cm at most).
+TEST(ProximityCycle, HullVolumesAreNeverCloserThanTheStpBvs) {
+  REQUIRE_JVRC();
+  auto config = clearance::config::loadDeploymentConfig(jvrcPaperConfig());
+  const auto stpbv = proximity::buildProximitySetup(config);
+  config.proximity.volumes = clearance::config::ProximityConfig::Volumes::Hull;
+  const auto hull = proximity::buildProximitySetup(config);
+  const auto& m = stpbv.robot.model;
+  ASSERT_EQ(stpbv.proximity->pairs().pairs.size(), hull.proximity->pairs().pairs.size());
+  proximity::ProximityData ds(*stpbv.proximity), dh(*hull.proximity);
+  model::Data kin(m);
+  int compared = 0, farther = 0;
+  for (int k = 0; k < 50; ++k) {
+    model::forwardKinematics(m, kin, model::randomConfiguration(m, 700 + k));
+    proximity::computeProximity(*stpbv.proximity, m, kin, *stpbv.obstacles, ds);
+    proximity::computeProximity(*hull.proximity, m, kin, *hull.obstacles, dh);
+    for (size_t i = 0; i < ds.self_pairs.size(); ++i) {
+      if (!ds.self_pairs[i].exact || !dh.self_pairs[i].exact) continue;
+      ++compared;
+      const double s = ds.self_pairs[i].distance, h = dh.self_pairs[i].distance;
+      EXPECT_GE(h, s - 1e-6) << "pair " << i;
+      EXPECT_LE(h, s + 0.1) << "pair " << i;
+      farther += h > s + 1e-4 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(farther, compared / 2);  // the STP-BV's margin r shows: hulls are tighter
+}
+
 TEST(StpBvCache, SecondStartReadsEveryBodyBack) {
   REQUIRE_JVRC();
   const std::string cache = testing::makeTempDir("cache");
@@ -201,6 +232,8 @@ TEST(DeploymentConfig, BadInputIsRefusedByName) {
                     {"proximity.pairs.samples", "expected an integer", "0.5"});
   expectConfigError(robot + "proximity:\n  pairs:\n    mode: sometimes\n",
                     {"proximity.pairs.mode", "sometimes"});
+  expectConfigError(robot + "proximity:\n  volumes: spheres\n",
+                    {"deploy.yaml:4", "proximity.volumes", "'spheres': expected stpbv or hull"});
   expectConfigError(
       robot + "proximity:\n  pairs:\n    mode: explicit\n    include: [[nobody, base_link]]\n",
       {"proximity.pairs.include", "'nobody' matches no body"});

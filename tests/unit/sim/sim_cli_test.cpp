@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "shared_data.hpp"
 
@@ -82,6 +83,60 @@ TEST(SimCli, DistanceHeadGripperOnTheHumanoidDecaysExponentiallyWithoutCollision
   for (const char* f :
        {"summary.json", "timeseries.csv", "distances.svg", "gradients.svg", "errors.svg"})
     EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << f;
+}
+
+/// The largest per-step change ‖∇δ_k − ∇δ_{k−1}‖₂ of the watched pair's gradient after `from`
+/// (s), from DIR/gradients.csv.
+double largestGradientStep(const std::string& dir, double from) {
+  std::ifstream in(dir + "/gradients.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<double> previous;
+  double worst = 0;
+  while (std::getline(in, line)) {
+    std::stringstream cells(line);
+    std::vector<double> row;
+    for (std::string c; std::getline(cells, c, ',');)
+      row.push_back(std::stod(c));
+    if (!previous.empty() && row[0] > from) {
+      double d2 = 0;
+      for (std::size_t i = 1; i < row.size(); ++i)
+        d2 += (row[i] - previous[i]) * (row[i] - previous[i]);
+      worst = std::max(worst, std::sqrt(d2));
+    }
+    previous = row;
+  }
+  return worst;
+}
+
+// The comparison of the paper's Fig. 4 through the same code: the bodies as their polyhedral
+// hulls (proximity.volumes: hull, here --volumes hull). The witness points of polyhedra jump
+// between features, so the gradient of the head / gripper distance jumps where the STP-BV's
+// turns smoothly. Measured after the approach (5/μ after the push), on the humanoid.
+TEST(SimCli, HullVolumesShowTheGradientJumpsThatStpBvsSmoothOut) {
+  const double from = 0.2 + 5.0 / 5.0;  // the push, then 5/μ (μ = 5 1/s)
+  double steps[2] = {0, 0};
+  const char* volumes[2] = {"stpbv", "hull"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = testing::makeTempDir(std::string("sim-dhg-") + volumes[k]);
+    const Sim s =
+        runSim("--config " + deployment("humanoid") + " --scenario " +
+               scenario("distance_head_gripper") + " --volumes " + volumes[k] + " --out " + out);
+    ASSERT_EQ(s.exit_code, 0) << s.output;
+    EXPECT_EQ(s.summary["collisions"].get<int>(), 0) << volumes[k];
+    steps[k] = largestGradientStep(out, from);
+  }
+  std::cout << "[ hull ] largest per-step gradient change after the approach: STP-BV " << steps[0]
+            << ", hull " << steps[1] << " (" << steps[1] / steps[0] << "x)\n";
+  EXPECT_GT(steps[0], 0.0);
+  EXPECT_GE(steps[1], 3.0 * steps[0]);
+  // A bad value is refused before anything runs.
+  const auto bad = testing::runCommand(
+      testing::cliPath() + " sim --quiet --config " + deployment("humanoid") + " --volumes spheres",
+      true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--volumes: expected stpbv or hull, got 'spheres'"), std::string::npos)
+      << bad.output;
 }
 
 TEST(SimCli, PlainTransitionJumpsWhereTheBlendDoesNot) {

@@ -67,6 +67,11 @@ struct ObstacleConfig {
 };
 
 struct ProximityConfig {
+  /// What a body is to the distance queries: its STP-BV (METHOD.md §1, the default) or its
+  /// polyhedral convex hull, for the comparison of the paper's Fig. 4 (gradients that jump when
+  /// the witness features change). Pair selection uses the STP-BVs in both cases.
+  enum class Volumes { StpBv, Hull };
+  Volumes volumes = Volumes::StpBv;
   Radii radii;
   std::map<std::string, Radii> overrides;  ///< per link
   double activation_distance = 0.01;       ///< α of eq. 14 (m), default for every pair

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "clearance/geometry/shapes.hpp"
 #include "clearance/geometry/stpbv.hpp"
 #include "clearance/geometry/stpbv_builder.hpp"
 #include "clearance/model/urdf_loader.hpp"
@@ -19,6 +20,9 @@ struct CollisionBody {
   int link_index = -1;  ///< in the kinematic model
   Radii radii;          ///< as used (R may have been enlarged for a large body)
   std::shared_ptr<const geometry::StpBv> volume;  ///< in the link frame
+  /// What the distance queries use, in the link frame: `volume`, or the hull of the link's
+  /// points when proximity.volumes is hull.
+  std::shared_ptr<const geometry::ConvexShape> shape;
   geometry::BoundingSphere bound;                 ///< link frame, margin included
   bool from_cache = false;
   std::string note;  ///< what the builder reported (R enlarged, dropped vertices, ...)

@@ -46,6 +46,7 @@ struct SimResult {
     double min_after_crossing = 1e9;
     double return_time = -1.0;  ///< s from the crossing until back within 1 mm of α; -1 never
     double final_distance = 0.0;
+    double max_gradient_step = 0.0;  ///< largest ‖∇δ_k − ∇δ_{k−1}‖₂ between steps (m/rad)
   };
   std::vector<PairStats> pairs;
   struct TaskStats {
