@@ -64,7 +64,7 @@ dds:
   domain: 0                       # CLEARANCE_DOMAIN_ID or --domain override it
   qos_profiles: ../qos/clearance.xml
 services:                         # loop threads (and their DDS threads): SCHED_FIFO priority, CPU
-  robot_state: {priority: 80, cpu: 0}  # a refused priority or pin is a warning, not a failure
-  controller: {priority: 70, cpu: 0}   # the control loop shares a core: no cross-core wakeup
-  proximity: {priority: 60, cpu: 1}    # the collision monitor on the other core
-  sequencer: {priority: 0, cpu: 1}
+  robot_state: {priority: 80}     # a refused priority or pin is a warning, not a failure
+  controller: {priority: 70}      # no cpu: with SCHED_FIFO, a service pinned to one core can
+  proximity: {priority: 60}       # livelock Fast DDS 2.9's asynchronous writer thread (README)
+  sequencer: {priority: 0}

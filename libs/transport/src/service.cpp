@@ -101,6 +101,15 @@ void announceReady(const std::string& service) {
 }
 
 void applySchedule(const config::ServiceConfig& schedule, const std::string& service) {
+  // Fast DDS 2.9's asynchronous writer thread retries try_lock on a writer's mutex in a loop
+  // (rmw_fastrtps#666). Inheriting SCHED_FIFO and a one-core pin from this thread, it can spin on
+  // the core the lock's holder needs, at the same priority, which never yields: seen as a
+  // 1 kHz robot-state at 92 % CPU whose controller never ran again.
+  if (schedule.cpu >= 0 && schedule.priority > 0)
+    std::cerr << service << ": warning: cpu " << schedule.cpu << " with SCHED_FIFO priority "
+              << schedule.priority
+              << ": Fast DDS's asynchronous writer thread inherits both and can livelock this "
+                 "process on that core; prefer a priority without a pin\n";
   if (schedule.cpu >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);
