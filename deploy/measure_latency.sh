@@ -6,8 +6,8 @@
 #      p99, max; robot-state's period jitter; deadline misses; each loop's cycle time; the
 #      proximity lag;
 #   2. the raw two-process round trip of the same topics with nothing computed between
-#      (clearance_dds_round_trip against clearance_transport_echo, pinned and SCHED_FIFO as the
-#      deployment pins robot-state and the controller);
+#      (clearance_dds_round_trip against clearance_transport_echo, SCHED_FIFO 80 and 70 as the
+#      deployment runs robot-state and the controller);
 #   3. the platform's own wakeup latency (cyclictest, when rt-tests is installed), the floor
 #      under every figure above.
 # Each run's record (summary.json, timeseries.csv, logs/) stays in out/measure/<rate>/.
@@ -64,16 +64,17 @@ print(f"{rate} Hz proximity lag (states): {d['proximity_lag_histogram']}")
 PY
   rm -f "$copy"
 
-  # The raw round trip: the echo as the controller would run (core 0, SCHED_FIFO 70), the sender
-  # as robot-state (core 0, SCHED_FIFO 80); without permission for either, they run unpinned.
+  # The raw round trip: the echo as the controller runs (SCHED_FIFO 70), the sender as
+  # robot-state (SCHED_FIFO 80), neither pinned (a pinned SCHED_FIFO process can livelock Fast
+  # DDS's asynchronous writer thread: README); without permission, the default scheduler.
   rt_domain=$(( (domain + 1) % 233 ))
   if chrt -f 70 true 2>/dev/null; then
-    chrt -f 70 taskset -c 0 "$bin/clearance_transport_echo" "$qos" "$rt_domain" 2>/dev/null &
+    chrt -f 70 "$bin/clearance_transport_echo" "$qos" "$rt_domain" 2>/dev/null &
   else
     "$bin/clearance_transport_echo" "$qos" "$rt_domain" 2>/dev/null &
   fi
   echo_pid=$!
-  "$bin/clearance_dds_round_trip" "$qos" "$rt_domain" "$rate" "$seconds" 0 80 | grep -v '^{'
+  "$bin/clearance_dds_round_trip" "$qos" "$rt_domain" "$rate" "$seconds" -1 80 | grep -v '^{'
   kill "$echo_pid"
   wait "$echo_pid" 2>/dev/null || true
   echo_pid=

@@ -107,6 +107,7 @@ int runStpBv(const std::vector<std::string>& argv) {
   result["volume_increase"] = hull_volume > 0.0 ? nlohmann::json(volume.volume / hull_volume - 1.0)
                                                 : nlohmann::json(nullptr);
   result["note"] = report.note;
+  result["perturbation"] = report.perturbation;  // m; see geometry::kPerturbationLadder
   if (args.flag("json")) {
     std::cout << result.dump() << "\n";
   } else {

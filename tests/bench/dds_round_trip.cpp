@@ -8,7 +8,7 @@
 // period jitter of the sender's timer (|actual period − nominal|). Prints one line per figure
 // and a JSON line; exit 0, 1 when the echo never matched, 2 when DDS cannot start.
 //
-// CPU and PRIORITY pin this process and give it SCHED_FIFO, as a deployment's services: entry
+// CPU (-1: none) and PRIORITY pin this process and give it SCHED_FIFO, as a services: entry
 // does (a refusal is a warning). deploy/measure_latency.sh runs it beside the services' figures.
 
 #include <algorithm>

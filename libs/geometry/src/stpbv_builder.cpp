@@ -552,20 +552,53 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
     // tolerance could be judged differently from two faces, so retry with the next tolerance of
     // the ladder when the faces do not close up.
     std::string failures;
-    bool built = false;
-    for (const double tolerance : kBallHullToleranceLadder) {
-      try {
-        BallHullWrapper wrapper(candidates, rho, enclosing.center, plane_normal, tolerance);
-        wrapper.run();
-        d.big_spheres.clear();
-        d.tori.clear();
-        buildPatches(candidates, rho, wrapper.faces(), d, report);
-        if (tolerance != kBallHullToleranceLadder.front())
-          report.note += "co-sphericity tolerance " + str(tolerance) + " used. ";
-        built = true;
-        break;
-      } catch (const GeometryError& e) {
-        failures += std::string(" [") + e.what() + "]";
+    const auto attempt = [&](const std::vector<Eigen::Vector3d>& vertices) {
+      for (const double tolerance : kBallHullToleranceLadder) {
+        try {
+          BallHullWrapper wrapper(vertices, rho, enclosing.center, plane_normal, tolerance);
+          wrapper.run();
+          d.big_spheres.clear();
+          d.tori.clear();
+          d.small_spheres.clear();
+          buildPatches(vertices, rho, wrapper.faces(), d, report);
+          if (tolerance != kBallHullToleranceLadder.front())
+            report.note += "co-sphericity tolerance " + str(tolerance) + " used. ";
+          return true;
+        } catch (const GeometryError& e) {
+          failures += std::string(" [") + e.what() + "]";
+        }
+      }
+      return false;
+    };
+    bool built = attempt(candidates);
+    if (!built && plane_normal.isZero()) {
+      // Near-ties no tolerance settles: general position by a bounded move (kPerturbationLadder).
+      double scale = enclosing.radius;
+      for (const Eigen::Vector3d& c : candidates)
+        scale = std::max(scale, c.lpNorm<Eigen::Infinity>());
+      for (const double fraction : kPerturbationLadder) {
+        const double eps = fraction * scale;
+        std::vector<Eigen::Vector3d> moved = candidates;
+        for (std::size_t i = 0; i < moved.size(); ++i) {
+          // A fixed direction per vertex (golden-ratio sequence on the sphere): reproducible.
+          const double u = std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(i), 1.0);
+          const double w = std::fmod(0.5 + 0.7548776662466927 * static_cast<double>(i), 1.0);
+          const double z = 2.0 * u - 1.0, a = 2.0 * kPi * w, s = std::sqrt(1.0 - z * z);
+          moved[i] += eps * Eigen::Vector3d(s * std::cos(a), s * std::sin(a), z);
+        }
+        d.r = options.r + eps;
+        d.R = R + eps;
+        if (attempt(moved)) {
+          report.perturbation = eps;
+          report.note += "near-co-spherical points: hull vertices moved by at most " + str(eps) +
+                         " m into general position, r and R grown by as much. ";
+          built = true;
+          break;
+        }
+      }
+      if (!built) {
+        d.r = options.r;
+        d.R = R;
       }
     }
     if (!built) throw GeometryError("buildStpBv: the ball hull could not be built:" + failures);

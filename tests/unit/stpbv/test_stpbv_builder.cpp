@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <random>
 
 #include "clearance/geometry/convex_hull.hpp"
@@ -148,6 +149,70 @@ TEST(StpBvBuilder, CylinderCapsAndSidesAreMergedFaces) {
   EXPECT_EQ(stpbv.mergedBigSphereCount(), sides + 2);
   EXPECT_EQ(stpbv.realTorusCount(), 3 * sides);
   checkStpBv(points, stpbv, 10000);
+}
+
+/// A cylinder tessellated as an STL exporter writes it: axis along z through `centre`, `sides`
+/// segments, each coordinate rounded to float32 when `float32`; one ring after the other
+/// (`ring_by_ring`) or the two rings interleaved. (The gift-wrapping meets its ties in an order
+/// that depends on the points' order: the float32 failures showed ring by ring.)
+std::vector<Eigen::Vector3d> tessellatedCylinder(double radius, double length,
+                                                 const Eigen::Vector3d& centre, int sides,
+                                                 bool float32, bool ring_by_ring = true) {
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 2 * sides; ++i) {
+    const int k = ring_by_ring ? i % sides : i / 2;
+    const double z = (ring_by_ring ? i / sides : i % 2) == 0 ? -length / 2 : length / 2;
+    const double a = 2.0 * M_PI * k / sides;
+    {
+      // Each product and sum rounded on its own, as a mesh exporter (or Python) computes them:
+      // a fused multiply-add gives other doubles, which can round to other floats.
+      volatile double offset[3] = {radius * std::cos(a), radius * std::sin(a), z};
+      Eigen::Vector3d p(centre.x() + offset[0], centre.y() + offset[1], centre.z() + offset[2]);
+      if (float32)
+        for (int c = 0; c < 3; ++c) {
+          // Through memory, as an STL file holds it: GCC 12 -O3 folded a plain
+          // double(float(x)) away for x and y here.
+          const volatile float stored = static_cast<float>(p[c]);
+          p[c] = stored;
+        }
+      points.push_back(p);
+    }
+  }
+  return points;
+}
+
+// The reproducer of issue 8: a 4 cm x 5 cm cylinder off the origin, 64, 256 or 720 segments,
+// rounded to float32. Its rings are a few 1e-8 m off one sphere: the tolerance ladder could
+// not close the faces ("a ball-hull face has fewer than 3 corners", "two ball-hull faces claim
+// edge"). It builds, contains every point, keeps the ball-hull bounds with the grown r, and its
+// support is within 1e-5 m of the double-precision cylinder's STP-BV in 4000 directions.
+TEST(StpBvBuilder, Float32CylinderTessellationsBuild) {
+  const Eigen::Vector3d centre(0.1, -0.02, 0.3);
+  for (int sides : {64, 256, 720, -64, -720}) {  // < 0: the rings interleaved
+    SCOPED_TRACE("sides " + std::to_string(sides));
+    const bool ring_by_ring = sides > 0;
+    sides = std::abs(sides);
+    const auto rounded = tessellatedCylinder(0.04, 0.05, centre, sides, true, ring_by_ring);
+    const auto exact = tessellatedCylinder(0.04, 0.05, centre, sides, false);
+    cg::StpBvBuildReport report, exact_report;
+    const cg::StpBv stpbv = cg::buildStpBv(rounded, {0.005, 1.0, true}, &report);
+    const cg::StpBv reference = cg::buildStpBv(exact, {0.005, 1.0, true}, &exact_report);
+    std::cout << "[ cylinder ] " << sides << " sides: perturbation " << report.perturbation
+              << " m, " << report.faces << " faces (double precision: " << exact_report.faces
+              << "); " << report.note << "\n";
+    EXPECT_LE(report.perturbation, 1e-5 * 0.33);
+    double worst = 0.0;
+    cg::SupportHint hint, reference_hint;
+    for (const auto& v : ct::fibonacciDirections(4000)) {
+      const double h = stpbv.support(v, hint).dot(v);
+      worst = std::max(worst, std::abs(h - reference.support(v, reference_hint).dot(v)));
+      // Every input point inside; h >= h_hull + r of the rounded points.
+      ASSERT_GE(h, ct::pointSupport(rounded, v) + 0.005 - kCheckTolerance) << v.transpose();
+    }
+    EXPECT_LE(worst, 1e-5);
+    std::cout << "[ cylinder ] " << sides << " sides: largest support difference to the "
+              << "double-precision STP-BV " << worst << " m\n";
+  }
 }
 
 TEST(StpBvBuilder, HullVertexInsideTheBallHullOfTheOthersIsDropped) {

@@ -33,7 +33,10 @@ struct StpBvBuildReport {
   int real_tori = 0;
   int degenerate_tori = 0;        ///< diagonals inside merged faces (written with isReal = 0)
   double enclosing_radius = 0.0;  ///< smallest enclosing sphere of the points (m)
-  std::string note;               ///< what was special (degenerate input, R enlarged, ...)
+  /// m: hull vertices moved by at most this to settle near-ties of co-sphericity (r and R grown
+  /// by it); 0 when the points were used as given. See kPerturbationLadder.
+  double perturbation = 0.0;
+  std::string note;  ///< what was special (degenerate input, R enlarged, ...)
 };
 
 /// A point is on a face's sphere (co-spherical: one merged face) when its distance to the centre
@@ -44,6 +47,16 @@ struct StpBvBuildReport {
 /// float-rounded mesh vertices (about 1e-9 off a sphere) stay distinct, thin but exact, faces. A
 /// point misjudged by the tolerance moves the surface by about tolerance x rho.
 inline constexpr std::array<double, 3> kBallHullToleranceLadder{1e-10, 1e-12, 1e-8};
+
+/// When no tolerance of the ladder closes the faces up (float32-rounded tessellations: rings of
+/// points a few 1e-8 m off one sphere, judged on the sphere from one face and off it from the
+/// next), the hull vertices are moved by ε = fraction × (their largest coordinate magnitude, at
+/// least the enclosing radius), each in a fixed pseudo-random direction, which puts them in
+/// general position, and r and R grow by ε (rho unchanged). The volume then still contains every
+/// input point and h ≥ h_hull + r holds; its support moves by at most 2ε (6e-6 m for a link
+/// 0.3 m from its origin at the first fraction). Reported in StpBvBuildReport::perturbation and
+/// the note.
+inline constexpr std::array<double, 2> kPerturbationLadder{1e-6, 1e-5};
 
 /// The body is too large for R when its smallest enclosing radius reaches this fraction of
 /// rho = R - r: near rho the ball hull tends to a sphere of radius rho (faces become hemispheres)
