@@ -11,4 +11,4 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCLEARANCE_BUILD_TESTS=
   -DCLEARANCE_BUILD_BENCHMARKS=ON
 cmake --build "$build" -j "$jobs"
 cd "$build"
-ctest --output-on-failure -j "$jobs" --timeout 900 "$@"
+ctest --output-on-failure -j "$jobs" --timeout 900 -LE long "$@"

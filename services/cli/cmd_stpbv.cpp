@@ -1,7 +1,8 @@
 // `clearance stpbv`: builds the STP-BV of a body and writes it in the reference text layout.
 //
 //   clearance stpbv (--urdf FILE [--package-path NAME=DIR]... --link LINK | --hull FILE |
-//                    --points FILE) --r R1 --R R2 --out FILE.txt [--mesh FILE.obj] [--json]
+//                    --points FILE) --r R1 --R R2 --out FILE.txt [--mesh FILE.obj] [--no-volume]
+//                   [--json]
 //
 // --urdf: the link's collision points in the link frame; --hull: a qhull `.otp` or `-ch.txt`
 // (its hull vertices); --points: "x y z" lines. Metres, in the file's (link's) frame.
@@ -54,7 +55,7 @@ std::vector<Eigen::Vector3d> pointsFromUrdf(const Args& args) {
 }
 
 int runStpBv(const std::vector<std::string>& argv) {
-  const Args args(argv, {"json"},
+  const Args args(argv, {"json", "no-volume"},
                   {"urdf", "package-path", "link", "hull", "points", "r", "R", "out", "mesh"});
   const int sources =
       (args.get("urdf") ? 1 : 0) + (args.get("hull") ? 1 : 0) + (args.get("points") ? 1 : 0);
@@ -86,7 +87,12 @@ int runStpBv(const std::vector<std::string>& argv) {
     geometry::writeObj(geometry::tessellateStpBv(stpbv, kVolumeSubdivisions + 1), *mesh);
 
   const double hull_volume = geometry::computeConvexHull(points).volume;
-  const geometry::VolumeEstimate volume = geometry::estimateStpBvVolume(stpbv, kVolumeSubdivisions);
+  // The estimate meshes the volume at two resolutions: most of the time on bodies of thousands
+  // of hull vertices (a 2000-point sphere took more than 60 s). --no-volume skips it.
+  const bool with_volume = !args.flag("no-volume");
+  const geometry::VolumeEstimate volume =
+      with_volume ? geometry::estimateStpBvVolume(stpbv, kVolumeSubdivisions)
+                  : geometry::VolumeEstimate{};
   nlohmann::json result;
   result["source"] = source;
   result["out"] = out;
@@ -102,10 +108,12 @@ int runStpBv(const std::vector<std::string>& argv) {
   result["faces"] = report.faces;
   result["merged_faces"] = report.merged_faces;
   result["hull_volume"] = hull_volume;
-  result["volume"] = volume.volume;
-  result["volume_error"] = volume.error_estimate;
-  result["volume_increase"] = hull_volume > 0.0 ? nlohmann::json(volume.volume / hull_volume - 1.0)
-                                                : nlohmann::json(nullptr);
+  result["volume"] = with_volume ? nlohmann::json(volume.volume) : nlohmann::json(nullptr);
+  result["volume_error"] =
+      with_volume ? nlohmann::json(volume.error_estimate) : nlohmann::json(nullptr);
+  result["volume_increase"] = with_volume && hull_volume > 0.0
+                                  ? nlohmann::json(volume.volume / hull_volume - 1.0)
+                                  : nlohmann::json(nullptr);
   result["note"] = report.note;
   result["perturbation"] = report.perturbation;  // m; see geometry::kPerturbationLadder
   if (args.flag("json")) {
@@ -116,8 +124,11 @@ int runStpBv(const std::vector<std::string>& argv) {
               << stpbv.bigSphereCount() << " big spheres, " << stpbv.realTorusCount() << " tori\n"
               << "  r = " << stpbv.smallRadius() << " m, R = " << stpbv.bigRadius() << " m"
               << (report.R_enlarged ? " (enlarged)" : "") << "\n"
-              << "  volume " << volume.volume << " m^3 (+-" << volume.error_estimate << "), hull "
-              << hull_volume << " m^3\n";
+              << "  volume "
+              << (with_volume ? std::to_string(volume.volume) + " m^3 (+-" +
+                                    std::to_string(volume.error_estimate) + ")"
+                              : std::string("not estimated (--no-volume)"))
+              << ", hull " << hull_volume << " m^3\n";
     if (!report.note.empty()) std::cout << "  note: " << report.note << "\n";
   }
   return 0;

@@ -10,3 +10,13 @@ clearance_add_gtest(clearance_stpbv_alloc_tests
 clearance_add_gtest(clearance_stpbv_cli_tests
   SOURCES test_cli_stpbv.cpp
   LIBS clearance_geometry nlohmann_json::nlohmann_json)
+
+# The property sweep of issue 8 (test_stpbv_sweep.cpp): a budgeted subset in the default suite,
+# the long sweep (10^4 seeded cases) under `ctest -L long` only (tests/run.sh excludes it).
+clearance_add_gtest(clearance_stpbv_sweep_tests
+  SOURCES test_stpbv_sweep.cpp
+  LIBS clearance_geometry)
+add_test(NAME StpBvSweep.Long
+  COMMAND clearance_stpbv_sweep_tests --gtest_filter=StpBvSweep.DISABLED_Long
+          --gtest_also_run_disabled_tests)
+set_tests_properties(StpBvSweep.Long PROPERTIES LABELS long TIMEOUT 36000)
