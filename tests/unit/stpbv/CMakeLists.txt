@@ -16,7 +16,7 @@ clearance_add_gtest(clearance_stpbv_cli_tests
 clearance_add_gtest(clearance_stpbv_sweep_tests
   SOURCES test_stpbv_sweep.cpp
   LIBS clearance_geometry)
-add_test(NAME StpBvSweep.Long
+add_test(NAME StpBvSweep.LongRun
   COMMAND clearance_stpbv_sweep_tests --gtest_filter=StpBvSweep.DISABLED_Long
           --gtest_also_run_disabled_tests)
-set_tests_properties(StpBvSweep.Long PROPERTIES LABELS long TIMEOUT 36000)
+set_tests_properties(StpBvSweep.LongRun PROPERTIES LABELS long TIMEOUT 36000)

@@ -8,7 +8,8 @@
 //  - its support is within 1e-5 m of the STP-BV of the same shape in double precision, without
 //    rounding or duplicates.
 // StpBvSweep.BudgetedSubset runs 600 cases (up to 256 segments) in the default suite; the long
-// sweep (StpBvSweep.DISABLED_Long, `ctest -L long`) runs CLEARANCE_SWEEP_CASES (default 10000).
+// sweep (StpBvSweep.DISABLED_Long, run by the CTest test StpBvSweep.LongRun: `ctest -L long`)
+// runs CLEARANCE_SWEEP_CASES (default 10000).
 
 #include <gtest/gtest.h>
 
