@@ -17,7 +17,7 @@ namespace {
 using nlohmann::json;
 using testing::Services;
 
-constexpr double kDt = 0.005;             // humanoid.yaml: control.rate_hz 200
+constexpr double kDt = 0.005;              // humanoid.yaml: control.rate_hz 200
 constexpr double kMaxAcceleration = 20.0;  // control.max_acceleration
 
 std::int64_t nowNs() {
@@ -85,6 +85,18 @@ double maxAbs(const json& v) {
   return m;
 }
 
+/// Polls the JSON lines of `log` until the newest has some joint velocity `v` above `threshold`
+/// (rad/s), or `timeout` passes.
+bool waitMoving(const std::string& log, double threshold, std::chrono::milliseconds timeout) {
+  for (const auto deadline = testing::SteadyClock::now() + timeout;
+       testing::SteadyClock::now() < deadline;) {
+    const auto lines = testing::jsonLines(testing::readFile(log));
+    if (!lines.empty() && maxAbs(lines.back()["v"]) > threshold) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
 TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
   const int domain = testing::testDomain(33);
   const std::string deployment = testing::sourceDir() + "/config/deployments/humanoid.yaml";
@@ -109,20 +121,14 @@ TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
             "\"level\":2,\"gain\":2.0,\"target\":{\"offset\":[0.25,0,0.1]}}'",
         true);
     ASSERT_EQ(reach.exit_code, 0) << reach.output;
-    // Moving: a state with some joint above 0.1 rad/s (polled).
-    bool moving = false;
-    for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(2);
-         !moving && testing::SteadyClock::now() < deadline;) {
-      const auto lines = testing::jsonLines(testing::readFile(log));
-      if (!lines.empty() && maxAbs(lines.back()["v"]) > 0.1) moving = true;
-      else std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    ASSERT_TRUE(moving) << "the robot never moved";
+    // Moving: a state with some joint above 0.1 rad/s.
+    ASSERT_TRUE(waitMoving(log, 0.1, std::chrono::seconds(2))) << "the robot never moved";
     victim_mapped = testing::mappedShmFiles(services.pid("controller"));
     const std::int64_t kill_ns = nowNs();
     services.kill9("controller");
     // One second of states after the kill.
-    ASSERT_TRUE(waitLines(log, static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 200,
+    ASSERT_TRUE(waitLines(log,
+                          static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 200,
                           std::chrono::seconds(3)));
     watch.stop();
 
@@ -141,10 +147,12 @@ TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
       for (const auto& x : s["v"])
         ASSERT_TRUE(x.is_number() && std::isfinite(x.get<double>())) << "NaN in " << s.dump();
       // Compare consecutive states only (best effort: the echo may miss one).
-      if (previous && s["seq"].get<std::uint64_t>() == (*previous)["seq"].get<std::uint64_t>() + 1) {
+      if (previous &&
+          s["seq"].get<std::uint64_t>() == (*previous)["seq"].get<std::uint64_t>() + 1) {
         ++steps;
         for (std::size_t i = 0; i < s["v"].size(); ++i)
-          worst = std::max(worst, std::abs(s["v"][i].get<double>() - (*previous)["v"][i].get<double>()));
+          worst = std::max(worst,
+                           std::abs(s["v"][i].get<double>() - (*previous)["v"][i].get<double>()));
       }
       if (!last) peak = maxAbs(s["v"]);
       previous = &s;
@@ -188,7 +196,8 @@ TEST_F(Faults, RobotStateKilledControllerReportsNoStateWithinThreePeriods) {
     const std::int64_t kill_ns = nowNs();
     services.kill9("robot_state");
     // Half a second of statuses after the kill: the controller still publishes one per period.
-    ASSERT_TRUE(waitLines(log, static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 100,
+    ASSERT_TRUE(waitLines(log,
+                          static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 100,
                           std::chrono::seconds(3)))
         << "the controller stopped publishing its status without states";
     watch.stop();
@@ -216,10 +225,12 @@ TEST_F(Faults, RobotStateKilledControllerReportsNoStateWithinThreePeriods) {
     ASSERT_NE(fresh, nullptr);
     ASSERT_NE(first_no_state, nullptr) << "no no_state after the kill";
     ASSERT_TRUE(contiguous) << "the echo missed a status between the last state and no_state";
-    const auto periods = (*first_no_state)["seq"].get<std::uint64_t>() - (*fresh)["seq"].get<std::uint64_t>();
+    const auto periods =
+        (*first_no_state)["seq"].get<std::uint64_t>() - (*fresh)["seq"].get<std::uint64_t>();
     const double after_fresh_ms =
         static_cast<double>((*first_no_state)["stamp_ns"].get<std::int64_t>() -
-                            (*fresh)["stamp_ns"].get<std::int64_t>()) * 1e-6;
+                            (*fresh)["stamp_ns"].get<std::int64_t>()) *
+        1e-6;
     const double after_kill_ms =
         static_cast<double>((*first_no_state)["stamp_ns"].get<std::int64_t>() - kill_ns) * 1e-6;
     std::cout << "[ fault ] no_state " << periods << " statuses (" << after_fresh_ms
@@ -287,14 +298,7 @@ TEST_F(Faults, ProximityKilledMidMotionStopsSmoothlyAndResumesWhenRestarted) {
           "\"level\":2,\"gain\":0.5,\"target\":{\"offset\":[0.2,0,0.15]}}'",
       true);
   ASSERT_EQ(reach.exit_code, 0) << reach.output;
-  bool moving = false;
-  for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(3);
-       !moving && testing::SteadyClock::now() < deadline;) {
-    const auto lines = testing::jsonLines(testing::readFile(log));
-    if (!lines.empty() && maxAbs(lines.back()["v"]) > 0.05) moving = true;
-    else std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(moving) << "the robot never moved";
+  ASSERT_TRUE(waitMoving(log, 0.05, std::chrono::seconds(3))) << "the robot never moved";
   const std::int64_t kill_ns = nowNs();
   services.kill9("proximity");
   // Stale proximity frames: the controller ramps to zero within the stop ramp (0.1 s, or longer
@@ -329,7 +333,8 @@ TEST_F(Faults, ProximityKilledMidMotionStopsSmoothlyAndResumesWhenRestarted) {
   }
   ASSERT_TRUE(resumed) << "no motion after proximity came back";
   // Record 60 more commands of the resumption.
-  ASSERT_TRUE(waitLines(log, static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 60,
+  ASSERT_TRUE(waitLines(log,
+                        static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 60,
                         std::chrono::seconds(3)));
   watch.stop();
   const auto commands = testing::jsonLines(testing::readFile(log));
@@ -337,8 +342,9 @@ TEST_F(Faults, ProximityKilledMidMotionStopsSmoothlyAndResumesWhenRestarted) {
   const CommandSteps resume = commandSteps(commands, restart_ns, nowNs());
   const double bound = kMaxAcceleration * kDt + 1e-9;
   std::cout << "[ fault ] proximity killed: command at zero " << stop_s << " s later ("
-            << stop.steps << " steps, largest " << stop.worst << " rad/s); resumed with steps up to "
-            << resume.worst << " rad/s over " << resume.steps << " steps\n";
+            << stop.steps << " steps, largest " << stop.worst
+            << " rad/s); resumed with steps up to " << resume.worst << " rad/s over "
+            << resume.steps << " steps\n";
   EXPECT_FALSE(stop.nan);
   EXPECT_FALSE(resume.nan);
   EXPECT_GT(stop.steps, 10);
