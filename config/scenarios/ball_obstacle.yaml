@@ -3,7 +3,7 @@
 # the activation distance; on the return swing it comes back to where it started. With
 # --no-avoidance the hand goes into the ball.
 name: ball_obstacle
-duration: 6.0
+duration: 8.0
 tasks:
   - {name: left_foot, type: frame, frame: left_foot, level: 0}
   - {name: right_foot, type: frame, frame: right_foot, level: 0}

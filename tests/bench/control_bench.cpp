@@ -106,8 +106,15 @@ int main() {
   control::LevelStack stack(cs_.max_levels, cs_.max_rows, m.nv);
   control::ProjectionSolver solver(cs_.max_rows, m.nv, cs_.damping);
   control::SolveReport report(cs_.max_levels);
+  // The same solver with every level through its m x m Gram matrix (no null-space basis for the
+  // last level), to show what the basis route saves.
+  control::ProjectionSolver gram_only(cs_.max_rows, m.nv, cs_.damping);
+  gram_only.setNullSpaceBasis(false);
+  control::SolveReport gram_report(cs_.max_levels);
+  Eigen::VectorXd gram_qdot(m.nv);
+  std::vector<double> gram_times;
   Eigen::VectorXd ours_qdot(m.nv);
-  double worst_difference = 0.0;
+  double worst_difference = 0.0, worst_route = 0.0;
   const int cycles = 2000;
   for (int k = 0; k < cycles; ++k) {
     model::forwardKinematics(m, kin, q);
@@ -148,6 +155,9 @@ int main() {
     const auto s1 = Clock::now();
     const Eigen::VectorXd reference = naiveSolve(J, r, m.nv);
     const auto s2 = Clock::now();
+    gram_only.solve(stack, gram_qdot, gram_report);
+    gram_times.push_back(us(s2, Clock::now()));
+    worst_route = std::max(worst_route, (gram_qdot - ours_qdot).lpNorm<Eigen::Infinity>());
     ours.push_back(us(s0, s1));
     naive.push_back(us(s1, s2));
     if (std::none_of(report.damped.begin(), report.damped.end(), [](bool d) { return d; }))
@@ -160,6 +170,9 @@ int main() {
   std::printf("JVRC-1 floating base, nv = %d, 6 levels, %d pairs + ball, %d cycles\n", m.nv,
               system.layout.self_pairs, cycles);
   std::printf("  ours (projection, Gram eigen):   median %7.1f us   p99 %7.1f us\n", med, p99);
+  std::printf(
+      "  without the null-space basis:    median %7.1f us   p99 %7.1f us (same q̇ within %.1e)\n",
+      percentile(gram_times, 0.5), percentile(gram_times, 0.99), worst_route);
   std::printf(
       "  in the controller: solves %.1f us median (two at a stack change), whole step %.1f us\n",
       percentile(in_controller, 0.5), percentile(step_total, 0.5));

@@ -137,7 +137,10 @@ void CollisionTask::update(const TaskContext& c) noexcept {
   }
 
   // Multi (eq. 18): a row keeps its pair while the pair is active; free rows take the closest
-  // active pairs without one.
+  // active pairs without one. When every row is taken, a pair without one that is closer by
+  // kHandOverMargin than the farthest pair holding a row takes that row: a row held by a pair
+  // parked at α + release must not leave a faster pair to cross α unchecked (JVRC-1's stress
+  // run: five left-arm/hip pairs held the rows while the wrist went 7 mm into the hip).
   std::sort(candidates_.begin(), candidates_.end(), [&](int a, int b) {
     return c.samples[a].distance < c.samples[b].distance ||
            (c.samples[a].distance == c.samples[b].distance &&
@@ -147,8 +150,28 @@ void CollisionTask::update(const TaskContext& c) noexcept {
   for (int i : candidates_) {
     const DistanceSample& s = c.samples[i];
     if (pairs_.rowOf(s.pair) >= 0) continue;
-    pairs_.assign(s.pair, taskVelocity(c, s.gradientVector(nv_)),
-                  -half_gain * (s.distance - (s.activation + hold)));
+    const double velocity = taskVelocity(c, s.gradientVector(nv_));
+    const double regulation = -half_gain * (s.distance - (s.activation + hold));
+    if (pairs_.hasFreeRow()) {
+      pairs_.assign(s.pair, velocity, regulation);
+      continue;
+    }
+    // The farthest pair holding a row, by its distance above its own activation.
+    int farthest = -1;
+    double margin = -std::numeric_limits<double>::infinity();
+    for (int r = 0; r < pairs_.rows(); ++r) {
+      const DistanceSample* held = findSample(c, pairs_.key(r));
+      const double m =
+          held ? held->distance - held->activation : std::numeric_limits<double>::infinity();
+      if (m > margin) {
+        margin = m;
+        farthest = r;
+      }
+    }
+    if (farthest >= 0 && s.distance - s.activation < margin - kHandOverMargin)
+      pairs_.handOver(pairs_.key(farthest), s.pair, velocity, regulation);
+    else
+      pairs_.countOverflow();
   }
   for (int r = 0; r < pairs_.rows(); ++r) {
     if (!pairs_.used(r)) continue;

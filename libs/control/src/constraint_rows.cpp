@@ -57,6 +57,23 @@ int ConstraintRows::assign(std::uint32_t key, double velocity, double regulation
   return -1;
 }
 
+bool ConstraintRows::hasFreeRow() const noexcept {
+  return std::find(key_of_.begin(), key_of_.end(), kNone) != key_of_.end();
+}
+
+int ConstraintRows::handOver(std::uint32_t victim, std::uint32_t key, double velocity,
+                             double regulation) noexcept {
+  const int row = row_of_[victim];
+  if (row < 0 || row_of_[key] >= 0) return row_of_[key];
+  row_of_[victim] = -1;
+  key_of_[static_cast<std::size_t>(row)] = key;
+  row_of_[key] = row;
+  offset_[static_cast<std::size_t>(row)] = velocity - regulation;
+  ++changes_.released;
+  ++changes_.assigned;
+  return row;
+}
+
 double ConstraintRows::reference(int row, double regulation, double braking_rate,
                                  double dt) noexcept {
   double& offset = offset_[static_cast<std::size_t>(row)];

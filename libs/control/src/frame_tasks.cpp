@@ -141,24 +141,46 @@ void PostureTask::update(const TaskContext& c) noexcept {
 
 GazeTask::GazeTask(std::string name, const model::Model& model, int link, Eigen::Vector3d axis,
                    double gain)
-    : Task(std::move(name), 3, model.nv, gain),
+    : Task(std::move(name), 2, model.nv, gain),
       link_(link),
       axis_(axis.normalized()),
-      full_(Eigen::MatrixXd::Zero(6, model.nv)) {}
+      full_(Eigen::MatrixXd::Zero(6, model.nv)),
+      direction_jacobian_(Eigen::MatrixXd::Zero(3, model.nv)) {
+  basis_.col(0) = axis_.unitOrthogonal();
+  basis_.col(1) = axis_.cross(basis_.col(0));
+}
 
 void GazeTask::update(const TaskContext& c) noexcept {
   const model::Data& d = *c.kinematics;
-  const Eigen::Vector3d a = d.link_rotation[static_cast<std::size_t>(link_)] * axis_;
+  const Eigen::Matrix3d& R = d.link_rotation[static_cast<std::size_t>(link_)];
   const Eigen::Vector3d to_target = target_ - d.link_position[static_cast<std::size_t>(link_)];
   const double distance = std::max(to_target.norm(), 1e-6);
   const Eigen::Vector3d u = to_target / distance;
+  const Eigen::Vector3d ul = R.transpose() * u;  // the target's direction in the link frame
+  // e = θ/sin θ · Bᵀ(a × u_L): the rotation that brings the axis onto the target, in the plane
+  // normal to the axis (the image plane of the paper's camera), of norm θ. Rank 2 everywhere
+  // but θ = π (the target right behind, which it repels); the form a − u had a third row of
+  // singular value ∝ θ, damped at every cycle of a converging gaze.
+  const Eigen::Vector3d cross = axis_.cross(ul);
+  const double sine = cross.norm();
+  const double angle = std::atan2(sine, axis_.dot(ul));
+  constexpr double kSmallAngle = 1e-6;  // below: θ/sin θ = 1 and its derivative 0 to 1e-13
+  const bool small = angle < kSmallAngle;
+  const double gain = small ? 1.0 : angle / std::max(sine, 1e-9);
+  const double gain_rate = small ? 0.0 : (sine - angle * axis_.dot(ul)) / (sine * sine);
+  const Eigen::Vector2d projected = basis_.transpose() * cross;
+  // u̇_L = Rᵀ u̇ + u_L × ω_L with u̇ = −(I − uuᵀ) ṗ / |t − p| and ω_L = Rᵀ ω;
+  // ė = (g Bᵀ[a]× − (g'/sin θ) Bᵀ(a × u_L) aᵀ) u̇_L, since θ̇ = −aᵀu̇_L / sin θ.
   model::linkJacobian(*c.model, d, link_, full_);
-  // ė = ω × a − (I − uuᵀ)/|t − p| (−ṗ)
-  const Eigen::Matrix3d Sa = skew(a);
-  const Eigen::Matrix3d Pu = (Eigen::Matrix3d::Identity() - u * u.transpose()) / distance;
+  const Eigen::Matrix3d Pu =
+      -R.transpose() * (Eigen::Matrix3d::Identity() - u * u.transpose()) / distance;
+  const Eigen::Matrix3d Su = skew(ul) * R.transpose();
   for (int col = 0; col < full_.cols(); ++col)
-    jacobian_.col(col) = -Sa * full_.block<3, 1>(3, col) + Pu * full_.block<3, 1>(0, col);
-  error_ = a - u;
+    direction_jacobian_.col(col) = Pu * full_.block<3, 1>(0, col) + Su * full_.block<3, 1>(3, col);
+  Eigen::Matrix<double, 2, 3> E = gain * basis_.transpose() * skew(axis_);
+  if (!small) E -= (gain_rate / std::max(sine, 1e-9)) * projected * axis_.transpose();
+  jacobian_.noalias() = E * direction_jacobian_;
+  error_ = gain * projected;
   reference_ = -gain_ * error_;
 }
 

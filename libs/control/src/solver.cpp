@@ -51,7 +51,13 @@ ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping
       y_(max_rows),
       sigma2_(max_rows),
       base_eps2_(max_rows),
-      step_eps2_(max_rows) {
+      step_eps2_(max_rows),
+      R_(nv, nv),
+      Z_(nv, nv),
+      tau_(nv),
+      householder_(nv),
+      basis_z_(nv),
+      basis_w_(nv) {
   gram_.resize(static_cast<std::size_t>(max_rows) + 1);
   eigen_.reserve(static_cast<std::size_t>(max_rows) + 1);
   for (int m = 0; m <= max_rows; ++m) {
@@ -65,86 +71,168 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
   qdot.setZero();
   P_.setIdentity();
   pending_rows_ = 0;
+  pending_basis_ = 0;
+  removed_ = 0;
+  bool projector_exact = true;  // P_ = I − R Rᵀ with R's columns orthonormal (nothing damped)
   for (int i = 0; i < stack.count; ++i) {
     const LevelStack::Level& level = stack.levels[static_cast<std::size_t>(i)];
     const int m = level.rows;
-    report.min_singular[static_cast<std::size_t>(i)] = 0.0;
-    report.damped[static_cast<std::size_t>(i)] = false;
-    report.rank[static_cast<std::size_t>(i)] = 0;
-    report.step[static_cast<std::size_t>(i)] = 0.0;
+    const auto index = static_cast<std::size_t>(i);
+    report.min_singular[index] = 0.0;
+    report.damped[index] = false;
+    report.rank[index] = 0;
+    report.step[index] = 0.0;
+    report.trimmed[index] = false;
     if (m == 0) continue;
-    const double t = damping_.threshold;
-    auto A = A_.topRows(m);
-    auto B = B_.topRows(m);
-    A.noalias() = level.J.topRows(m) * P_;
     auto res = residual_.head(m);
     res = level.r.head(m);
     res.noalias() -= level.J.topRows(m) * qdot;
-
+    const bool last = i + 1 == stack.count;
+    // The last level needs no projector update, only its step; when the levels above left a
+    // null space of k < m dimensions, (J P)⁺ = Z (J Z)⁺ with Z an orthonormal basis of it, and
+    // the k x k Gram replaces the m x m one (JVRC-1's posture: 13 x 13 instead of 34 x 34).
+    if (use_basis_ && last && projector_exact && removed_ > 0 && removed_ < stack.nv &&
+        stack.nv - removed_ < m) {
+      solveInNullSpaceBasis(level, report, index, qdot);
+      continue;
+    }
+    auto A = A_.topRows(m);
+    auto B = B_.topRows(m);
+    A.noalias() = level.J.topRows(m) * P_;
     Eigen::MatrixXd& G = gram_[static_cast<std::size_t>(m)];
     G.noalias() = A * A.transpose();
     auto& eig = eigen_[static_cast<std::size_t>(m)];
     eig.compute(G);
-    const Eigen::VectorXd& s2 = eig.values;  // ascending, σ²
     const Eigen::MatrixXd& U = eig.vectors;
-    const double largest = std::max(s2[m - 1], 0.0);
-    const double zero = damping_.rank_tolerance * damping_.rank_tolerance * std::max(largest, 1.0);
-    double min_sigma = 0.0;
     // C = Uᵀ A (its rows are σ_k times the right singular vectors), B = f(Σ) C.
     auto C = C_.topRows(m);
     C.noalias() = U.transpose() * A;
     B = C;
     auto y = y_.head(m);
     y.noalias() = U.transpose() * res;
-    int rank = 0;
-    const double g = level.goal_damping;
-    for (int k = 0; k < m; ++k) {
-      const double sigma2 = std::max(s2[k], 0.0);
-      sigma2_[k] = sigma2;
-      base_eps2_[k] = -1.0;  // structural zero
-      step_eps2_[k] = 0.0;
-      if (sigma2 > zero) {
-        const double sigma = std::sqrt(sigma2);
-        ++rank;
-        if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
-        base_eps2_[k] = 0.0;
-        if (sigma < t) {
-          base_eps2_[k] = damping_.damping * damping_.damping * (1.0 - sigma2 / (t * t));
-          report.damped[static_cast<std::size_t>(i)] = true;
-        }
-        step_eps2_[k] = base_eps2_[k];
-        if (sigma < g) {
-          step_eps2_[k] = std::max(step_eps2_[k], g * g * (1.0 - sigma2 / (g * g)));
-          report.damped[static_cast<std::size_t>(i)] = true;
-        }
-      }
-    }
-    const double extra = trustDamping(m, level.trust_radius);
-    report.trimmed[static_cast<std::size_t>(i)] = extra > 0.0;
-    // The step takes the trust damping; the projector does not, so that the levels below stay
-    // out of this level's directions whether or not its step was shortened.
+    classifySpectrum(m, eig.values, level, report, index);
     for (int k = 0; k < m; ++k) {
       if (base_eps2_[k] < 0.0) {
         B.row(k).setZero();
         y[k] = 0.0;
         continue;
       }
+      if (base_eps2_[k] > 0.0) projector_exact = false;
       B.row(k) *= 1.0 / (sigma2_[k] + base_eps2_[k]);
-      y[k] *= 1.0 / (sigma2_[k] + step_eps2_[k] + extra);
+      y[k] *= 1.0 / (sigma2_[k] + step_eps2_[k] + trust_eps2_);
+      // The unit right singular vector, kept for the last level's null-space basis.
+      if (!last && removed_ < stack.nv)
+        R_.col(removed_++) = C.row(k).transpose() / std::sqrt(sigma2_[k]);
     }
-    report.min_singular[static_cast<std::size_t>(i)] = min_sigma;
-    report.rank[static_cast<std::size_t>(i)] = rank;
     // q̇ += Aᵀ U f Uᵀ res (eq. 4);  P −= Aᵀ U f Uᵀ A (eq. 5), the last level's on request.
-    double step2 = 0.0;  // ‖Σ_k v_k σ_k f_k y_k‖² (C's rows are σ_k v_kᵀ, orthogonal)
-    for (int k = 0; k < m; ++k)
-      if (base_eps2_[k] >= 0.0) step2 += sigma2_[k] * y[k] * y[k];
-    report.step[static_cast<std::size_t>(i)] = std::sqrt(step2);
     qdot.noalias() += C.transpose() * y;
-    if (i + 1 < stack.count)
+    if (!last)
       P_.noalias() -= C.transpose() * B;
     else
       pending_rows_ = m;
   }
+}
+
+void ProjectionSolver::classifySpectrum(int m, const Eigen::VectorXd& s2,
+                                        const LevelStack::Level& level, SolveReport& report,
+                                        std::size_t index) noexcept {
+  const double t = damping_.threshold;
+  const double g = level.goal_damping;
+  const double largest = std::max(s2[m - 1], 0.0);
+  const double zero = damping_.rank_tolerance * damping_.rank_tolerance * std::max(largest, 1.0);
+  double min_sigma = 0.0;
+  int rank = 0;
+  for (int k = 0; k < m; ++k) {
+    const double sigma2 = std::max(s2[k], 0.0);
+    sigma2_[k] = sigma2;
+    base_eps2_[k] = -1.0;  // structural zero
+    step_eps2_[k] = 0.0;
+    if (sigma2 <= zero) continue;
+    const double sigma = std::sqrt(sigma2);
+    ++rank;
+    if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
+    base_eps2_[k] = 0.0;
+    if (sigma < t) {
+      base_eps2_[k] = damping_.damping * damping_.damping * (1.0 - sigma2 / (t * t));
+      report.damped[index] = true;
+    }
+    step_eps2_[k] = base_eps2_[k];
+    if (sigma < g) {
+      step_eps2_[k] = std::max(step_eps2_[k], g * g * (1.0 - sigma2 / (g * g)));
+      report.damped[index] = true;
+    }
+  }
+  report.min_singular[index] = min_sigma;
+  report.rank[index] = rank;
+  // The step takes the trust damping; the projector does not, so that the levels below stay
+  // out of this level's directions whether or not its step was shortened.
+  trust_eps2_ = trustDamping(m, level.trust_radius);
+  report.trimmed[index] = trust_eps2_ > 0.0;
+  double step2 = 0.0;  // ‖Σ_k v_k σ_k f_k y_k‖², y before scaling (the v_k are orthonormal)
+  for (int k = 0; k < m; ++k) {
+    if (base_eps2_[k] < 0.0) continue;
+    const double f = 1.0 / (sigma2_[k] + step_eps2_[k] + trust_eps2_);
+    step2 += sigma2_[k] * y_[k] * y_[k] * f * f;
+  }
+  report.step[index] = std::sqrt(step2);
+}
+
+void ProjectionSolver::solveInNullSpaceBasis(const LevelStack::Level& level, SolveReport& report,
+                                             std::size_t index,
+                                             Eigen::Ref<Eigen::VectorXd> qdot) noexcept {
+  const int nv = static_cast<int>(P_.rows());
+  const int r = removed_;
+  const int k = nv - r;
+  const int m = level.rows;
+  // Householder QR of R (nv x r): Q = H_0 ⋯ H_{r-1}, and Z = Q's last k columns, the orthonormal
+  // complement of R's columns, i.e. of the directions the levels above took (P = Z Zᵀ).
+  auto H = R_.leftCols(r);
+  for (int j = 0; j < r; ++j) {
+    double beta = 0.0;
+    H.col(j).tail(nv - j).makeHouseholderInPlace(tau_[j], beta);
+    H(j, j) = beta;
+    if (j + 1 < r)
+      H.bottomRightCorner(nv - j, r - j - 1)
+          .applyHouseholderOnTheLeft(H.col(j).tail(nv - j - 1), tau_[j], householder_.data());
+  }
+  auto Z = Z_.leftCols(k);
+  Z.setZero();
+  Z.bottomRows(k).setIdentity();
+  for (int j = r - 1; j >= 0; --j)
+    Z.bottomRows(nv - j).applyHouseholderOnTheLeft(H.col(j).tail(nv - j - 1), tau_[j],
+                                                   householder_.data());
+  // (J Z)⁺ from the k x k Gram (J Z)ᵀ(J Z) = V Σ² Vᵀ: (J Z)⁺ res = V f(Σ) Vᵀ (J Z)ᵀ res, with the
+  // level's damping, rank tolerance and trust radius applied to the same singular values as the
+  // m x m route (those of J P = (J Z) Zᵀ).
+  auto M = A_.topLeftCorner(m, k);
+  M.noalias() = level.J.topRows(m) * Z;
+  Eigen::MatrixXd& G = gram_[static_cast<std::size_t>(k)];
+  G.noalias() = M.transpose() * M;
+  auto& eig = eigen_[static_cast<std::size_t>(k)];
+  eig.compute(G);
+  const Eigen::MatrixXd& V = eig.vectors;
+  auto z = basis_z_.head(k);
+  z.noalias() = M.transpose() * residual_.head(m);
+  auto y = y_.head(k);
+  y.noalias() = V.transpose() * z;  // σ_k times the m x m route's Uᵀ res
+  const double largest = std::max(eig.values[k - 1], 0.0);
+  const double zero = damping_.rank_tolerance * damping_.rank_tolerance * std::max(largest, 1.0);
+  for (int c = 0; c < k; ++c) {
+    const double sigma2 = std::max(eig.values[c], 0.0);
+    y[c] = sigma2 > zero ? y[c] / std::sqrt(sigma2) : 0.0;
+  }
+  classifySpectrum(k, eig.values, level, report, index);
+  auto w = basis_w_.head(k);  // σ f y per direction, so that the step is V w
+  for (int c = 0; c < k; ++c) {
+    w[c] = base_eps2_[c] < 0.0
+               ? 0.0
+               : std::sqrt(sigma2_[c]) * y[c] / (sigma2_[c] + step_eps2_[c] + trust_eps2_);
+    // The projector's weights, for nullSpaceProjector(): σ² / (σ² + ε²_base).
+    sigma2_[c] = base_eps2_[c] < 0.0 ? 0.0 : sigma2_[c] / (sigma2_[c] + base_eps2_[c]);
+  }
+  z.noalias() = V * w;
+  qdot.noalias() += Z * z;
+  pending_basis_ = k;
 }
 
 double ProjectionSolver::trustDamping(int m, double radius) const noexcept {
@@ -179,6 +267,13 @@ const Eigen::MatrixXd& ProjectionSolver::nullSpaceProjector() const {
   if (pending_rows_ > 0) {
     P_.noalias() -= C_.topRows(pending_rows_).transpose() * B_.topRows(pending_rows_);
     pending_rows_ = 0;
+  }
+  if (pending_basis_ > 0) {
+    // P_n = P_{n-1} − Z V diag(σ²/(σ² + ε²)) Vᵀ Zᵀ (outside the cycle: this allocates).
+    const int k = pending_basis_;
+    const Eigen::MatrixXd ZV = Z_.leftCols(k) * eigen_[static_cast<std::size_t>(k)].vectors;
+    P_.noalias() -= ZV * sigma2_.head(k).asDiagonal() * ZV.transpose();
+    pending_basis_ = 0;
   }
   return P_;
 }

@@ -7,3 +7,6 @@ clearance_add_gtest(clearance_controller_test SOURCES controller_test.cpp LIBS c
 
 clearance_add_gtest(clearance_control_alloc_test SOURCES control_alloc_test.cpp
   LIBS clearance_control ALLOC_COUNTER)
+
+clearance_add_gtest(clearance_task_jacobian_test SOURCES task_jacobian_test.cpp
+  LIBS clearance_control)

@@ -46,6 +46,14 @@ class ConstraintRows {
   /// constraint has now (j·q̇(τ⁻)) instead of `regulation`. Returns the row, or -1 when all rows
   /// are taken (counted as overflow).
   int assign(std::uint32_t key, double velocity, double regulation) noexcept;
+  /// Whether a row is free for assign().
+  bool hasFreeRow() const noexcept;
+  /// Hands the row of `victim` (an active key that holds one) to `key`, which starts from its
+  /// task velocity as in assign(); the victim stays active without a row, so it takes a row
+  /// back when one frees or when it becomes the more urgent. Counts as a release and an
+  /// assignment (the release is blended, the assignment keeps q̇). Returns the row.
+  int handOver(std::uint32_t victim, std::uint32_t key, double velocity,
+               double regulation) noexcept;
   /// This cycle's reference of a row: regulation + the activation offset, which then relaxes
   /// toward zero by `braking_rate · dt`.
   double reference(int row, double regulation, double braking_rate, double dt) noexcept;

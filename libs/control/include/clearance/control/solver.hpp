@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Householder>
 #include <limits>
 #include <vector>
 
@@ -88,6 +89,9 @@ class ProjectionSolver final : public StackSolver {
   /// Finishes P_n on first request: the cycle itself never needs the last level's update.
   const Eigen::MatrixXd& nullSpaceProjector() const override;
   const DampingSettings& damping() const { return damping_; }
+  /// Whether the last level may take the null-space-basis route (on by default; off runs every
+  /// level through its m x m Gram matrix, for comparison).
+  void setNullSpaceBasis(bool on) { use_basis_ = on; }
 
  private:
   DampingSettings damping_;
@@ -97,8 +101,23 @@ class ProjectionSolver final : public StackSolver {
   Eigen::MatrixXd B_;             ///< max_rows x nv: f(Σ) Uᵀ A
   Eigen::MatrixXd C_;             ///< max_rows x nv: Uᵀ A
   Eigen::VectorXd residual_, y_, sigma2_, base_eps2_, step_eps2_;
+  double trust_eps2_ = 0.0;
+  bool use_basis_ = true;
+  Eigen::MatrixXd R_;  ///< nv x nv: the unit directions the levels above took, then their QR
+  int removed_ = 0;    ///< R_'s used columns
+  Eigen::MatrixXd Z_;  ///< nv x nv: the null-space basis of the last level (first k columns)
+  Eigen::VectorXd tau_, householder_, basis_z_, basis_w_;
+  mutable int pending_basis_ = 0;  ///< k when the last level went through the basis route
   /// The extra damping that brings a level's step to the trust radius, or 0 when it is shorter.
   double trustDamping(int m, double radius) const noexcept;
+  /// From the ascending σ² of a level's Gram matrix and y (= Uᵀ res), fills sigma2_, base_eps2_
+  /// (−1: structural zero), step_eps2_, trust_eps2_ and the level's report.
+  void classifySpectrum(int m, const Eigen::VectorXd& s2, const LevelStack::Level& level,
+                        SolveReport& report, std::size_t index) noexcept;
+  /// The last level's step through an orthonormal basis Z of the null space left by the levels
+  /// above (valid when nothing above was damped, so that P_{n-1} = Z Zᵀ exactly).
+  void solveInNullSpaceBasis(const LevelStack::Level& level, SolveReport& report, std::size_t index,
+                             Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
   static constexpr int kTrustIterations = 60;
   /// The eigen-decomposition of an m x m Gram matrix, with every buffer it needs. Eigen's
   /// SelfAdjointEigenSolver::compute allocates a Householder workspace on each call; this runs

@@ -86,8 +86,9 @@ class PostureTask final : public Task {
 };
 
 /// Gaze (the paper's image centring): the unit axis `axis` of a link (link frame) points at a
-/// world target point. e = a − u with u the unit vector from the link origin to the target
-/// (3 rows, rank 2: the component along the axis is structurally zero and is not damped).
+/// world target point. e = (θ / sin θ) Bᵀ(a × u_L), with u_L the unit vector from the link origin
+/// to the target in the link frame and B two unit vectors normal to the axis: 2 rows, |e| = θ,
+/// the angle between the axis and the target (rad).
 class GazeTask final : public Task {
  public:
   GazeTask(std::string name, const model::Model& model, int link, Eigen::Vector3d axis,
@@ -100,7 +101,8 @@ class GazeTask final : public Task {
  private:
   int link_;
   Eigen::Vector3d axis_, target_ = Eigen::Vector3d::UnitX();
-  Eigen::MatrixXd full_;
+  Eigen::Matrix<double, 3, 2> basis_;  ///< link frame, normal to the axis
+  Eigen::MatrixXd full_, direction_jacobian_;
 };
 
 /// Joint-limit avoidance by gradient projection (eq. 8, 12-13): V = ½ Σ α_i² / Δq_i with α_i the
@@ -135,7 +137,7 @@ class JointLimitTask final : public Task {
   ConstraintRows row_;
   Eigen::VectorXd gradient_;   ///< ∇V over nv
   Eigen::VectorXd direction_;  ///< n, the last nonzero ∇V/‖∇V‖
-  double potential_ = 0.0;    ///< V
+  double potential_ = 0.0;     ///< V
   int active_ = 0;
 };
 
@@ -143,6 +145,10 @@ class JointLimitTask final : public Task {
 /// (eq. 18). See the .cpp for the regularisation.
 class CollisionTask final : public Task {
  public:
+  /// How much closer to its activation (m) a pair without a row must be than the farthest pair
+  /// holding one to take its row (multi form): the hysteresis that keeps two pairs from trading
+  /// a row every cycle.
+  static constexpr double kHandOverMargin = 1e-3;
   enum class Form { Scalar, Multi };
   struct Settings {
     Form form = Form::Multi;
@@ -182,8 +188,8 @@ class CollisionTask final : public Task {
   }
   Settings settings_;
   int nv_;
-  ConstraintRows pairs_;   ///< Multi: N_c rows keyed by pair; Scalar: activity per pair
-  ConstraintRows scalar_;  ///< Scalar: the one row, keyed 0
+  ConstraintRows pairs_;              ///< Multi: N_c rows keyed by pair; Scalar: activity per pair
+  ConstraintRows scalar_;             ///< Scalar: the one row, keyed 0
   Eigen::VectorXd scalar_direction_;  ///< Scalar: the last nonzero row, held while V = 0
   std::vector<char> filter_;
   std::vector<int> candidates_;  ///< scratch: sample indices
