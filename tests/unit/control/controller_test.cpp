@@ -540,8 +540,9 @@ TEST(ControllerJointLimits, LimitTaskAboveFullRankPostureKeepsTheJointInside) {
     EXPECT_LE(run.max_q, j.upper) << "κ " << kappa;
     // The row brakes the joint from its crossing speed at kBrakingShare · q̈_max (it is a unit
     // row here): it overshoots the threshold by the braking distance, and no more.
-    const double braking = run.crossing_speed * run.crossing_speed /
-                           (2 * control::ConstraintRows::kBrakingShare * settingsFor().max_acceleration);
+    const double braking =
+        run.crossing_speed * run.crossing_speed /
+        (2 * control::ConstraintRows::kBrakingShare * settingsFor().max_acceleration);
     std::cout << "    crossing at " << run.crossing_speed << " rad/s: overshoot "
               << run.max_q - threshold << ", braking distance " << braking << "\n";
     EXPECT_GT(run.crossing_speed, 0.1) << "κ " << kappa << ": the joint must cross moving";
@@ -758,6 +759,56 @@ TEST(ControllerDistances, CollisionRowsOverflowWhenMorePairsAreActive) {
   ASSERT_EQ(collision->constraintRows().rows(), 1);
   EXPECT_TRUE(collision->constraintRows().used(0));
   EXPECT_EQ(collision->constraintRows().key(0), 1u);
+}
+
+}  // namespace
+}  // namespace clearance
+
+namespace clearance {
+namespace {
+
+// Rows full: a pair that comes in closer to its own α by the hand-over margin than the pair
+// holding the row takes the row (the other stays active without one); one that is not closer by
+// that margin waits, counted as overflow.
+TEST(ControllerDistances, ACloserPairTakesTheRowOfAFartherOne) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = stance(m);
+  const ControllerSettings settings = settingsFor();
+  for (const double b_offset : {-0.003, -0.0005}) {
+    Controller c(m, settings, kPairCapacity);
+    control::CollisionTask::Settings cs;
+    cs.rows = 1;
+    auto task = std::make_unique<control::CollisionTask>("collision", m.nv, kPairCapacity, cs);
+    auto* collision = task.get();
+    c.push(std::move(task), 0);
+    c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, q0), 1);
+    LinearDistance a(m, q0, 0.035, 1);
+    Sim sim{m, settings.dt, q0};
+    std::vector<DistanceSample> samples(2);
+    ProximityInput p = sim.noDistances();
+    p.samples = samples.data();
+    p.count = 1;
+    for (int k = 0; k < 10; ++k) {  // 0.05 s: a holds the row, still below α
+      samples[0] = sampleAt(a, sim.q, 1, 0.05);
+      p.state_seq = sim.seq;
+      sim.step(c, p);
+    }
+    ASSERT_EQ(collision->constraintRows().key(0), 1u);
+    const double a_now = a.at(sim.q);
+    ASSERT_LT(a_now + b_offset, 0.05) << "b must enter below its activation";
+    LinearDistance b(m, sim.q, a_now + b_offset, 2);
+    samples[0] = sampleAt(a, sim.q, 1, 0.05);
+    samples[1] = sampleAt(b, sim.q, 2, 0.05);
+    p.count = 2;
+    p.state_seq = sim.seq;
+    sim.step(c, p);
+    EXPECT_EQ(c.safety(), SafetyState::Running);
+    EXPECT_EQ(collision->activePairs(), 2) << b_offset;
+    const bool closer = b_offset < -control::CollisionTask::kHandOverMargin;
+    EXPECT_EQ(collision->constraintRows().key(0), closer ? 2u : 1u) << b_offset;
+    EXPECT_EQ(collision->overflow(), 1) << "one active pair is without a row either way";
+    EXPECT_TRUE(c.command().allFinite());
+  }
 }
 
 }  // namespace
