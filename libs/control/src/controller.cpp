@@ -60,6 +60,8 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
       solve_report_(settings.max_levels),
       velocity_limit_(Eigen::VectorXd::Constant(model.nv, std::numeric_limits<double>::infinity())),
       joint_blend_(Eigen::VectorXd::Zero(model.nv)),
+      constraint_basis_(Eigen::MatrixXd::Zero(settings.max_rows, model.nv)),
+      blend_term_(Eigen::VectorXd::Zero(model.nv)),
       dq_(Eigen::VectorXd::Zero(model.nv)),
       q_current_(model.neutralConfiguration()),
       ramp_from_(Eigen::VectorXd::Zero(model.nv)),
@@ -240,6 +242,30 @@ void Controller::assemble(double decay) noexcept {
   }
 }
 
+void Controller::removeConstraintComponent(Eigen::VectorXd& v) noexcept {
+  // Modified Gram-Schmidt over the constraint rows; rows that are zero (free collision rows) or
+  // dependent on earlier ones (below kDependent of their norm) add no direction.
+  constexpr double kDependent = 1e-9;
+  int count = 0;
+  for (const Entry& e : entries_) {
+    if (!e.task->keepsOwnContinuity()) continue;
+    const Eigen::MatrixXd& J = e.task->jacobian();
+    for (Eigen::Index r = 0; r < J.rows() && count < constraint_basis_.rows(); ++r) {
+      auto q = constraint_basis_.row(count);
+      q = J.row(r);
+      const double norm = q.norm();
+      if (!(norm > 0)) continue;
+      for (int k = 0; k < count; ++k)
+        q -= q.dot(constraint_basis_.row(k)) * constraint_basis_.row(k);
+      const double rest = q.norm();
+      if (!(rest > kDependent * norm)) continue;
+      q /= rest;
+      v -= q.dot(v) * q.transpose();
+      ++count;
+    }
+  }
+}
+
 void Controller::rampDown() noexcept {
   // Linear ramp from the command at detection to zero over the stop ramp, timed from detection.
   const double elapsed = time_ - ramp_start_ + settings_.dt;
@@ -363,14 +389,20 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     assemble(decay);
     solver_->solve(stack_, command_, solve_report_);
     if (decay != 0.0) {
-      command_ += decay * joint_blend_;
+      // The blend carries q̇(τ⁻) outside the hierarchy; along the constraint rows it would carry
+      // the approach a row is braking (JVRC-1's stress run: a release started a blend that drove
+      // a braking wrist at 0.18 m/s on into the hip, 6.5 mm deep). The rows own their task
+      // velocity, which their braking law keeps continuous; the blend acts beside them.
+      blend_term_ = decay * joint_blend_;
+      removeConstraintComponent(blend_term_);
+      command_ += blend_term_;
       // The joint-space term is the only part of q̇ outside the hierarchy: its effect on each
       // level's task velocities is the priority violation of the blend.
       for (int l = 0; l < stack_.count; ++l) {
         const LevelStack::Level& L = stack_.levels[static_cast<std::size_t>(l)];
         auto v = scratch_.head(L.rows);
-        v.noalias() = L.J.topRows(L.rows) * joint_blend_;
-        report_.priority_violation = std::max(report_.priority_violation, decay * v.norm());
+        v.noalias() = L.J.topRows(L.rows) * blend_term_;
+        report_.priority_violation = std::max(report_.priority_violation, v.norm());
       }
     }
   }

@@ -53,6 +53,8 @@ ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping
       base_eps2_(max_rows),
       step_eps2_(max_rows),
       R_(nv, nv),
+      H_(nv, nv),
+      T_(max_rows, nv),
       Z_(nv, nv),
       tau_(nv),
       householder_(nv),
@@ -69,11 +71,15 @@ ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping
 void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
                              SolveReport& report) noexcept {
   qdot.setZero();
-  P_.setIdentity();
   pending_rows_ = 0;
   pending_basis_ = 0;
   removed_ = 0;
-  bool projector_exact = true;  // P_ = I − R Rᵀ with R's columns orthonormal (nothing damped)
+  // While nothing is damped, P_{i-1} = I − R Rᵀ with R's columns the unit directions the levels
+  // above took (orthonormal: each level's rows act in the null space of the ones above), so P
+  // is kept by R alone: J P = J − (J R) Rᵀ costs 2r/nv of the dense product and no level pays
+  // the nv x nv update of eq. 5. The first damped level (a partial removal, which R cannot
+  // express) makes P explicit for the rest of the solve.
+  implicit_ = true;
   for (int i = 0; i < stack.count; ++i) {
     const LevelStack::Level& level = stack.levels[static_cast<std::size_t>(i)];
     const int m = level.rows;
@@ -91,14 +97,23 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     // The last level needs no projector update, only its step; when the levels above left a
     // null space of k < m dimensions, (J P)⁺ = Z (J Z)⁺ with Z an orthonormal basis of it, and
     // the k x k Gram replaces the m x m one (JVRC-1's posture: 13 x 13 instead of 34 x 34).
-    if (use_basis_ && last && projector_exact && removed_ > 0 && removed_ < stack.nv &&
+    if (use_basis_ && last && implicit_ && removed_ > 0 && removed_ < stack.nv &&
         stack.nv - removed_ < m) {
       solveInNullSpaceBasis(level, report, index, qdot);
       continue;
     }
     auto A = A_.topRows(m);
     auto B = B_.topRows(m);
-    A.noalias() = level.J.topRows(m) * P_;
+    if (!implicit_) {
+      A.noalias() = level.J.topRows(m) * P_;
+    } else {
+      A = level.J.topRows(m);
+      if (removed_ > 0) {
+        auto T = T_.topLeftCorner(m, removed_);
+        T.noalias() = level.J.topRows(m) * R_.leftCols(removed_);
+        A.noalias() -= T * R_.leftCols(removed_).transpose();
+      }
+    }
     Eigen::MatrixXd& G = gram_[static_cast<std::size_t>(m)];
     G.noalias() = A * A.transpose();
     auto& eig = eigen_[static_cast<std::size_t>(m)];
@@ -111,26 +126,37 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     auto y = y_.head(m);
     y.noalias() = U.transpose() * res;
     classifySpectrum(m, eig.values, level, report, index);
+    bool damped = false;
     for (int k = 0; k < m; ++k) {
       if (base_eps2_[k] < 0.0) {
         B.row(k).setZero();
         y[k] = 0.0;
         continue;
       }
-      if (base_eps2_[k] > 0.0) projector_exact = false;
+      damped = damped || base_eps2_[k] > 0.0;
       B.row(k) *= 1.0 / (sigma2_[k] + base_eps2_[k]);
       y[k] *= 1.0 / (sigma2_[k] + step_eps2_[k] + trust_eps2_);
-      // The unit right singular vector, kept for the last level's null-space basis.
-      if (!last && removed_ < stack.nv)
-        R_.col(removed_++) = C.row(k).transpose() / std::sqrt(sigma2_[k]);
     }
     // q̇ += Aᵀ U f Uᵀ res (eq. 4);  P −= Aᵀ U f Uᵀ A (eq. 5), the last level's on request.
     qdot.noalias() += C.transpose() * y;
-    if (!last)
-      P_.noalias() -= C.transpose() * B;
-    else
+    if (last) {
       pending_rows_ = m;
+      continue;
+    }
+    if (implicit_ && damped) makeProjectorExplicit();
+    if (!implicit_) {
+      P_.noalias() -= C.transpose() * B;
+      continue;
+    }
+    for (int k = 0; k < m && removed_ < stack.nv; ++k)
+      if (base_eps2_[k] >= 0.0) R_.col(removed_++) = C.row(k).transpose() / std::sqrt(sigma2_[k]);
   }
+}
+
+void ProjectionSolver::makeProjectorExplicit() const noexcept {
+  P_.setIdentity();
+  if (removed_ > 0) P_.noalias() -= R_.leftCols(removed_) * R_.leftCols(removed_).transpose();
+  implicit_ = false;
 }
 
 void ProjectionSolver::classifySpectrum(int m, const Eigen::VectorXd& s2,
@@ -186,7 +212,8 @@ void ProjectionSolver::solveInNullSpaceBasis(const LevelStack::Level& level, Sol
   const int m = level.rows;
   // Householder QR of R (nv x r): Q = H_0 ⋯ H_{r-1}, and Z = Q's last k columns, the orthonormal
   // complement of R's columns, i.e. of the directions the levels above took (P = Z Zᵀ).
-  auto H = R_.leftCols(r);
+  auto H = H_.leftCols(r);
+  H = R_.leftCols(r);  // R_ stays intact for nullSpaceProjector()
   for (int j = 0; j < r; ++j) {
     double beta = 0.0;
     H.col(j).tail(nv - j).makeHouseholderInPlace(tau_[j], beta);
@@ -264,6 +291,7 @@ double ProjectionSolver::trustDamping(int m, double radius) const noexcept {
 }
 
 const Eigen::MatrixXd& ProjectionSolver::nullSpaceProjector() const {
+  if (implicit_) makeProjectorExplicit();
   if (pending_rows_ > 0) {
     P_.noalias() -= C_.topRows(pending_rows_).transpose() * B_.topRows(pending_rows_);
     pending_rows_ = 0;

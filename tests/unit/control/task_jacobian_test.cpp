@@ -107,6 +107,17 @@ std::vector<JacobianCase> jacobianCases() {
                      return t;
                    },
                    1e-7},
+      JacobianCase{"position of a point on a mimic finger",
+                   [](const model::Model& m, const model::Data& d) {
+                     const int l = link(m, "l_gripper_mimic_link");
+                     auto task = std::make_unique<control::FrameTask>(
+                         "p", m, l, control::kPositionAxes, 1.0,
+                         Eigen::Vector3d(0.02, 0.01, -0.03));
+                     task->setTarget(d.link_position[static_cast<std::size_t>(l)] + kAway,
+                                     Eigen::Matrix3d::Identity());
+                     return task;
+                   },
+                   1e-7},
       JacobianCase{"relative position (a foot in the other's frame)",
                    [](const model::Model& m, const model::Data&) {
                      auto t = std::make_unique<control::FrameTask>(

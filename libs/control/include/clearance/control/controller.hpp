@@ -158,6 +158,12 @@ class Controller {
   std::vector<Eigen::VectorXd> offsets_;  ///< eq. 7 term per entry (max rows each)
   Eigen::VectorXd joint_blend_;           ///< q̇(τ⁻) − q̇ at τ, joint-space part
   bool blending_ = false;
+  /// Orthonormal rows spanning the constraint rows (tasks that keep their own continuity), up to
+  /// max_rows of them, and the blend term with their component removed.
+  Eigen::MatrixXd constraint_basis_;
+  Eigen::VectorXd blend_term_;
+  /// Removes from `v` its component along the constraint rows of this cycle's stack.
+  void removeConstraintComponent(Eigen::VectorXd& v) noexcept;
 
   // History for the first-order correction of older proximity frames.
   std::vector<std::uint64_t> history_seq_;

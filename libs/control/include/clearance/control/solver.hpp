@@ -95,7 +95,8 @@ class ProjectionSolver final : public StackSolver {
 
  private:
   DampingSettings damping_;
-  mutable Eigen::MatrixXd P_;     ///< nv x nv: P_{n-1} after solve(), P_n once requested
+  /// nv x nv: P_{n-1} after solve() (when explicit), P_n once requested.
+  mutable Eigen::MatrixXd P_;
   mutable int pending_rows_ = 0;  ///< rows of the last level whose update P_ still lacks
   Eigen::MatrixXd A_;             ///< max_rows x nv: J_i P_{i-1}
   Eigen::MatrixXd B_;             ///< max_rows x nv: f(Σ) Uᵀ A
@@ -103,8 +104,13 @@ class ProjectionSolver final : public StackSolver {
   Eigen::VectorXd residual_, y_, sigma2_, base_eps2_, step_eps2_;
   double trust_eps2_ = 0.0;
   bool use_basis_ = true;
-  Eigen::MatrixXd R_;  ///< nv x nv: the unit directions the levels above took, then their QR
+  Eigen::MatrixXd R_;  ///< nv x nv: the unit directions the levels above took
+  Eigen::MatrixXd H_;  ///< nv x nv: R's Householder QR (the basis route)
+  Eigen::MatrixXd T_;  ///< max_rows x nv: J R
   int removed_ = 0;    ///< R_'s used columns
+  /// P_ is I − R Rᵀ, held by R_ alone (nothing damped so far); false once P_ is explicit.
+  mutable bool implicit_ = true;
+  void makeProjectorExplicit() const noexcept;
   Eigen::MatrixXd Z_;  ///< nv x nv: the null-space basis of the last level (first k columns)
   Eigen::VectorXd tau_, householder_, basis_z_, basis_w_;
   mutable int pending_basis_ = 0;  ///< k when the last level went through the basis route
