@@ -156,15 +156,16 @@ void twoHundredTargets(const std::string& robot) {
   EXPECT_GE(avoided.reached, static_cast<int>(std::ceil(0.8 * free.reached)));
 }
 
-// JVRC-1 with the paper-like pair set and the ball: 170/200 reached with avoidance against
-// 196/200 without, no collision (closest 1.4 mm).
+// JVRC-1 with the paper-like pair set and the ball: 172/200 reached with avoidance against
+// 196/200 without, no collision (closest 1.1 mm).
 TEST(Stress, Jvrc1TwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate) {
   twoHundredTargets("jvrc1");
 }
 
 // Known failure, kept visible as DISABLED (run it with --gtest_also_run_disabled_tests, 40 s):
-// the reach rate holds (171/200 against 199/200) but a wrist still goes 2 cm into a hip: a goal
-// pulling hard through a constraint at the velocity limits. Issue 6 stays open on this.
+// the reach rate holds (172/200 against 199/200) but a left finger goes 3.8 cm into the knee: the
+// collision rows lean on a joint at its physical limit, which the simulated robot enforces, so
+// the separation they ask does not happen. Position bounds in the solver (issue 9) are the fix.
 TEST(Stress, DISABLED_HumanoidTwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate) {
   twoHundredTargets("humanoid");
 }
