@@ -41,3 +41,8 @@ target_link_libraries(clearance_control_bench PRIVATE clearance_sequencer cleara
 add_executable(clearance_dds_round_trip dds_round_trip.cpp)
 target_link_libraries(clearance_dds_round_trip PRIVATE clearance_transport clearance_warnings)
 # --- end clearance_dds_round_trip
+
+# --- clearance_stpbv_cache_bench: the body cache's binary read against the text layout's.
+add_executable(clearance_stpbv_cache_bench stpbv_cache_bench.cpp)
+target_link_libraries(clearance_stpbv_cache_bench PRIVATE clearance_geometry clearance_warnings)
+# --- end clearance_stpbv_cache_bench

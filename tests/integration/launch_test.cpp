@@ -1,7 +1,8 @@
 // The distributed system as four real processes, through `clearance launch --record`: the ball
 // scenario succeeds without collision and follows `clearance sim --proximity-lag 1`:
 //  - the same `steps_reached` and `transitions` (the controller's stack events: commands,
-//    constraint rows, resumptions) in the same order, each within 2 cycles;
+//    constraint rows, resumptions) in the same order, each within 2 cycles through the hold and
+//    the start of the return swing, within 0.1 s after it;
 //  - every frame's watched distance within 2 mm + 2·dt·max|δ̇| of the in-process run's, aligned
 //    by state sequence (scenario time = (state seq − start seq)·dt in both), through the hold
 //    and the start of the return swing; within 2 cm after it (see expectFollowsSim for why);
@@ -119,9 +120,14 @@ void expectFollowsSim(const std::string& out) {
   const std::string both =
       "distributed " + d["transitions"].dump() + "\nsim " + s["transitions"].dump();
   ASSERT_GE(ours.size(), theirs.size()) << both;
+  // Through the hold and the start of the swing, within 2 cycles; after it, a row's release
+  // waits for its pair to sit past α for the leave confirmation, and where the pairs settle at
+  // α the runs part in the last bits (see above): the same events, within 0.1 s (25-35 ms seen).
+  const double swing_end = s["steps_reached"].back()["t"].get<double>() + 0.1;
   for (std::size_t i = 0; i < theirs.size(); ++i) {
     EXPECT_EQ(ours[i]["event"], theirs[i]["event"]) << i << ": " << both;
-    EXPECT_NEAR(ours[i]["t"].get<double>(), theirs[i]["t"].get<double>(), two_cycles) << both;
+    const double t_sim = theirs[i]["t"].get<double>();
+    EXPECT_NEAR(ours[i]["t"].get<double>(), t_sim, t_sim < swing_end ? two_cycles : 0.1) << both;
   }
   EXPECT_LE(ours.size(), theirs.size() + 1) << both;
   if (ours.size() > theirs.size()) {

@@ -115,10 +115,13 @@ int findRoot(std::vector<int>& parent, int i) {
   return i;
 }
 
-Eigen::Vector3d unit(const Eigen::Vector3d& v, const std::string& what) {
+/// v / |v|; `what` and `index` name it when it is not a direction (the message is built only
+/// then: the constructor normalises every limit of bodies with 10^5 of them).
+Eigen::Vector3d unit(const Eigen::Vector3d& v, const char* what, std::size_t index) {
   const double n = v.norm();
   if (!(n > 0.0) || !std::isfinite(n))
-    throw GeometryError("StpBv: " + what + " is not a direction");
+    throw GeometryError("StpBv: " + std::string(what) + " " + std::to_string(index) +
+                        " is not a direction");
   return v / n;
 }
 
@@ -169,10 +172,11 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
   for (const auto& t : d.tori)
     ids.real_torus_count += t.real ? 1 : 0;
   const int total = ids.total();
-  auto check_id = [&](int id, const std::string& where) {
+  auto check_id = [&](int id, const char* where, std::size_t index) {
     if (id < 0 || id >= total)
-      throw GeometryError("StpBv: " + where + " names patch " + std::to_string(id) +
-                          ", expected an id in [0, " + std::to_string(total) + ")");
+      throw GeometryError("StpBv: " + std::string(where) + " " + std::to_string(index) +
+                          " names patch " + std::to_string(id) + ", expected an id in [0, " +
+                          std::to_string(total) + ")");
   };
   const double rho = d.R - d.r;  // core (ball hull) radius
 
@@ -186,7 +190,7 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
     if (!(big.radius > d.r))
       throw GeometryError("StpBv: big sphere " + std::to_string(b) + " has radius <= r");
     for (const auto& plane : big.planes) {
-      check_id(plane.neighbour, "big sphere " + std::to_string(b));
+      check_id(plane.neighbour, "big sphere", static_cast<std::size_t>(b));
       const int other = plane.neighbour - ids.small_count;
       if (other >= 0 && other < ids.big_count &&
           (d.big_spheres[static_cast<std::size_t>(other)].center - big.center).norm() <=
@@ -223,13 +227,28 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
                 static_cast<std::int32_t>(small.cones.size()),
                 Kind::kSmallSphere};
     for (const auto& cone : small.cones) {
-      check_id(cone.neighbour, "small sphere " + std::to_string(s));
-      limits_.push_back({unit(cone.axis, "a cone axis of small sphere " + std::to_string(s)),
-                         cone.cos_angle, ids.toRuntime(cone.neighbour)});
+      check_id(cone.neighbour, "small sphere", static_cast<std::size_t>(s));
+      limits_.push_back(
+          {unit(cone.axis, "a cone axis of small sphere", static_cast<std::size_t>(s)),
+           cone.cos_angle, ids.toRuntime(cone.neighbour)});
     }
     patches_.push_back(patch);
   }
   // Merged big spheres: the positive side of every plane that leads out of the merged face.
+  // The triangles of each merged face, in file order (one pass: a scan per face was quadratic,
+  // 10^8 steps for a 5000-vertex body).
+  std::vector<int> face_start(static_cast<std::size_t>(ids.merged_count) + 1, 0);
+  for (int b = 0; b < ids.big_count; ++b)
+    ++face_start[static_cast<std::size_t>(ids.big_to_merged[static_cast<std::size_t>(b)]) + 1];
+  for (std::size_t m = 0; m < static_cast<std::size_t>(ids.merged_count); ++m)
+    face_start[m + 1] += face_start[m];
+  std::vector<int> face_triangles(static_cast<std::size_t>(ids.big_count));
+  {
+    std::vector<int> fill(face_start.begin(), face_start.end() - 1);
+    for (int b = 0; b < ids.big_count; ++b)
+      face_triangles[static_cast<std::size_t>(
+          fill[static_cast<std::size_t>(ids.big_to_merged[static_cast<std::size_t>(b)])]++)] = b;
+  }
   for (int m = 0; m < ids.merged_count; ++m) {
     const auto& first =
         d.big_spheres[static_cast<std::size_t>(merged_first_triangle[static_cast<std::size_t>(m)])];
@@ -240,13 +259,13 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
                 static_cast<std::int32_t>(limits_.size()),
                 0,
                 Kind::kBigSphere};
-    for (int b = 0; b < ids.big_count; ++b) {
-      if (ids.big_to_merged[static_cast<std::size_t>(b)] != m) continue;
-      for (const auto& plane : d.big_spheres[static_cast<std::size_t>(b)].planes) {
+    for (int k = face_start[static_cast<std::size_t>(m)];
+         k < face_start[static_cast<std::size_t>(m) + 1]; ++k) {
+      const auto b = static_cast<std::size_t>(face_triangles[static_cast<std::size_t>(k)]);
+      for (const auto& plane : d.big_spheres[b].planes) {
         const int next = ids.toRuntime(plane.neighbour);
         if (next == ids.small_count + m) continue;  // internal diagonal of the merged face
-        limits_.push_back(
-            {unit(plane.normal, "a plane normal of big sphere " + std::to_string(b)), 0.0, next});
+        limits_.push_back({unit(plane.normal, "a plane normal of big sphere", b), 0.0, next});
         ++patch.limit_count;
       }
     }
@@ -257,25 +276,22 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
   for (std::size_t t = 0; t < d.tori.size(); ++t) {
     const auto& torus = d.tori[t];
     for (const auto& cone : torus.cones)
-      check_id(cone.neighbour, "torus " + std::to_string(t));
+      check_id(cone.neighbour, "torus", t);
     for (const auto& plane : torus.planes)
-      check_id(plane.neighbour, "torus " + std::to_string(t));
+      check_id(plane.neighbour, "torus", t);
     if (!torus.real) continue;
     if (!(torus.sphere_radius > d.r) || !(torus.circle_radius >= 0.0))
       throw GeometryError("StpBv: torus " + std::to_string(t) + " has invalid radii");
-    Patch patch{torus.center,
-                unit(torus.axis, "the axis of torus " + std::to_string(t)),
-                torus.sphere_radius - d.r,
-                torus.circle_radius,
-                static_cast<std::int32_t>(limits_.size()),
-                4,
-                Kind::kTorus};
+    Patch patch{
+        torus.center,        unit(torus.axis, "the axis of torus", t),  torus.sphere_radius - d.r,
+        torus.circle_radius, static_cast<std::int32_t>(limits_.size()), 4,
+        Kind::kTorus};
     for (const auto& cone : torus.cones)
-      limits_.push_back({-unit(cone.axis, "a cone axis of torus " + std::to_string(t)),
-                         -cone.cos_angle, ids.toRuntime(cone.neighbour)});
+      limits_.push_back({-unit(cone.axis, "a cone axis of torus", t), -cone.cos_angle,
+                         ids.toRuntime(cone.neighbour)});
     for (const auto& plane : torus.planes)
-      limits_.push_back({-unit(plane.normal, "a plane normal of torus " + std::to_string(t)), 0.0,
-                         ids.toRuntime(plane.neighbour)});
+      limits_.push_back(
+          {-unit(plane.normal, "a plane normal of torus", t), 0.0, ids.toRuntime(plane.neighbour)});
     patches_.push_back(patch);
   }
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <set>
 
-#include "clearance/geometry/sch_io.hpp"
+#include "clearance/geometry/stpbv_binary.hpp"
 #include "clearance/proximity/error.hpp"
 
 namespace clearance::proximity {
@@ -29,7 +29,7 @@ struct Fnv1a {
 std::shared_ptr<const geometry::StpBv> readCached(const std::string& file) {
   if (!fs::exists(file)) return nullptr;
   try {
-    return std::make_shared<const geometry::StpBv>(geometry::readStpBvText(file));
+    return std::make_shared<const geometry::StpBv>(geometry::readStpBvBinary(file));
   } catch (const std::exception&) {
     return nullptr;  // a damaged entry is rebuilt and overwritten
   }
@@ -42,7 +42,7 @@ void writeCached(const geometry::StpBv& volume, const std::string& dir, const st
   // Write then rename, so that a concurrent reader never sees half a file.
   const std::string tmp = file + ".tmp" + std::to_string(std::random_device{}());
   try {
-    geometry::writeStpBvText(volume, tmp);
+    geometry::writeStpBvBinary(volume.description(), tmp);
     fs::rename(tmp, file, ec);
   } catch (const std::exception&) {
   }
@@ -87,7 +87,7 @@ std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& r
         config.cache_dir.empty()
             ? ""
             : (fs::path(config.cache_dir) /
-               (geometry.link + "-" + stpbvCacheKey(geometry.points, requested) + ".txt"))
+               (geometry.link + "-" + stpbvCacheKey(geometry.points, requested) + ".stpbv"))
                   .string();
     if (!file.empty()) body.volume = readCached(file);
     if (body.volume) {

@@ -1,0 +1,83 @@
+// clearance_stpbv_cache_bench: reading a body's STP-BV back from the cache, the binary layout
+// (stpbv_binary.hpp, what the cache writes) against the text layout (sch_io.hpp, what it wrote
+// before), on bodies of 500, 2000 and 5000 hull vertices (points on an ellipsoid, as a dense STL
+// hull), beside the time to build the same body. Prints medians of 7 reads and the ratio; the
+// issue-8 target is a binary read ≥ 20x faster than the text one.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "clearance/geometry/sch_io.hpp"
+#include "clearance/geometry/stpbv_binary.hpp"
+#include "clearance/geometry/stpbv_builder.hpp"
+
+namespace cg = clearance::geometry;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+template <typename F>
+double median(F&& f, int runs = 7) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto a = Clock::now();
+    f();
+    t.push_back(seconds(a, Clock::now()));
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+std::vector<Eigen::Vector3d> ellipsoid(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d v(g(rng), g(rng), g(rng));
+    v.normalize();
+    points.emplace_back(0.06 * v.x(), 0.04 * v.y(), 0.12 * v.z());
+  }
+  return points;
+}
+
+}  // namespace
+
+int main() {
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "clearance-stpbv-cache-bench").string();
+  std::filesystem::create_directories(dir);
+  std::printf("%8s %9s %9s %12s %14s %13s %7s %10s\n", "points", "patches", "build s",
+              "text read s", "binary read s", "(of it parse)", "ratio", "binary KB");
+  double worst_ratio = 1e300;
+  for (int n : {500, 2000, 5000}) {
+    const auto points = ellipsoid(n, 7);
+    const auto b0 = Clock::now();
+    const cg::StpBv built = cg::buildStpBv(points, {0.005, 1.0, true});
+    const double build = seconds(b0, Clock::now());
+    const std::string text = dir + "/body.txt", binary = dir + "/body.stpbv";
+    cg::writeStpBvText(built, text);
+    cg::writeStpBvBinary(built.description(), binary);
+    const double t_text = median([&] { const cg::StpBv s = cg::readStpBvText(text); });
+    const double t_binary = median([&] { const cg::StpBv s(cg::readStpBvBinary(binary)); });
+    const double t_parse = median([&] { const auto d = cg::readStpBvBinary(binary); });
+    const double ratio = t_text / t_binary;
+    worst_ratio = std::min(worst_ratio, ratio);
+    std::printf("%8d %9d %9.3f %12.5f %14.5f %13.5f %6.1fx %10.0f\n", n, built.patchCount(), build,
+                t_text, t_binary, t_parse, ratio,
+                static_cast<double>(std::filesystem::file_size(binary)) / 1024.0);
+  }
+  std::printf("target: binary cache read >= 20x faster than the text one: %s (worst %.1fx)\n",
+              worst_ratio >= 20 ? "met" : "NOT met", worst_ratio);
+  std::filesystem::remove_all(dir);
+  return 0;
+}
