@@ -1,8 +1,8 @@
 // The distributed system as four real processes, through `clearance launch --record`: the ball
 // scenario succeeds without collision and follows `clearance sim --proximity-lag 1`:
 //  - the same `steps_reached` and `transitions` (the controller's stack events: commands,
-//    constraint rows, resumptions) in the same order, each within 2 cycles through the hold and
-//    the start of the return swing, within 0.1 s after it;
+//    constraint rows, resumptions) in the same order, each within 2 cycles, through the hold and
+//    the start of the return swing; after it only constraint-row events, in either run;
 //  - every frame's watched distance within 2 mm + 2·dt·max|δ̇| of the in-process run's, aligned
 //    by state sequence (scenario time = (state seq − start seq)·dt in both), through the hold
 //    and the start of the return swing; within 2 cm after it (see expectFollowsSim for why);
@@ -110,29 +110,35 @@ void expectFollowsSim(const std::string& out) {
     EXPECT_NEAR(d["steps_reached"][i]["t"].get<double>(), s["steps_reached"][i]["t"].get<double>(),
                 two_cycles);
   }
-  // The transitions before the stop: sim's, in order, each within 2 cycles. One more is
-  // allowed, a constraint row released after sim's last event (the ball's row, see above).
+  // The transitions before the stop. Through the hold and the start of the swing: sim's, in
+  // order, each within 2 cycles. After it a row lets its pair go once the pair has sat past α
+  // for the leave confirmation, and where the pairs settle at α the two runs part in the last
+  // bits (see above): the ball's release came 25 ms to 2.5 s apart between runs, or after the
+  // end. So after the swing either run may hold constraint-row events (and a resume after a
+  // safety stop), in any number; nothing else.
+  const double swing_end = s["steps_reached"].back()["t"].get<double>() + 0.1;
   std::vector<json> ours, theirs;
-  for (const auto& e : d["transitions"])
-    if (e["t"].get<double>() < stop_t) ours.push_back(e);
-  for (const auto& e : s["transitions"])
-    if (e["t"].get<double>() < stop_t) theirs.push_back(e);
+  const auto late = [&](const json& transitions, std::vector<json>& early, const char* who) {
+    for (const auto& e : transitions) {
+      const double t = e["t"].get<double>();
+      if (t >= stop_t) break;
+      if (t < swing_end) {
+        early.push_back(e);
+        continue;
+      }
+      const std::string event = e["event"].get<std::string>();
+      EXPECT_TRUE(event == "constraint row" || event == "resume") << who << ": " << e.dump();
+      std::cout << "[ launch ] " << who << " after the swing: " << e.dump() << "\n";
+    }
+  };
+  late(d["transitions"], ours, "distributed");
+  late(s["transitions"], theirs, "sim");
   const std::string both =
       "distributed " + d["transitions"].dump() + "\nsim " + s["transitions"].dump();
-  ASSERT_GE(ours.size(), theirs.size()) << both;
-  // Through the hold and the start of the swing, within 2 cycles; after it, a row's release
-  // waits for its pair to sit past α for the leave confirmation, and where the pairs settle at
-  // α the runs part in the last bits (see above): the same events, within 0.1 s (25-35 ms seen).
-  const double swing_end = s["steps_reached"].back()["t"].get<double>() + 0.1;
+  ASSERT_EQ(ours.size(), theirs.size()) << both;
   for (std::size_t i = 0; i < theirs.size(); ++i) {
     EXPECT_EQ(ours[i]["event"], theirs[i]["event"]) << i << ": " << both;
-    const double t_sim = theirs[i]["t"].get<double>();
-    EXPECT_NEAR(ours[i]["t"].get<double>(), t_sim, t_sim < swing_end ? two_cycles : 0.1) << both;
-  }
-  EXPECT_LE(ours.size(), theirs.size() + 1) << both;
-  if (ours.size() > theirs.size()) {
-    EXPECT_EQ(ours.back()["event"], "constraint row") << both;
-    std::cout << "[ launch ] one more transition than sim: " << ours.back().dump() << "\n";
+    EXPECT_NEAR(ours[i]["t"].get<double>(), theirs[i]["t"].get<double>(), two_cycles) << both;
   }
 
   // Every frame before the stop, aligned by state sequence.
