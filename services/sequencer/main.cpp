@@ -180,7 +180,20 @@ int run(const ct::ServiceArgs& args) {
   for (const auto& o : deployment.proximity.obstacles)
     publishObstacle(o);
   ct::announceReady("sequencer");
+  int world_readers = world_out.matched();
   while (!ct::stopRequested()) {
+    // A reader that joins (a restarted proximity) should get the world from this writer's
+    // transient-local history; a proximity restarted after kill -9 was seen without it in 3 of
+    // 8 runs (cause in Fast DDS 2.9 not found), so the world is written again when readers join.
+    if (const int readers = world_out.matched(); readers != world_readers) {
+      if (readers > world_readers)
+        for (const auto& [name, o] : world) {
+          msg::Obstacle m;
+          ct::toMessage(o, m);
+          world_out.write(m);
+        }
+      world_readers = readers;
+    }
     const bool got_state = states.waitForData(std::chrono::milliseconds(50));
     while (healths.take(h)) {
       const std::string s = h.state().to_string();
