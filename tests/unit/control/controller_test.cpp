@@ -19,8 +19,7 @@
 #include "clearance/control/controller.hpp"
 #include "clearance/control/tasks.hpp"
 #include "clearance/model/kinematics.hpp"
-#include "clearance/model/urdf_loader.hpp"
-#include "robots.hpp"
+#include "humanoid_model.hpp"
 
 namespace clearance {
 namespace {
@@ -32,16 +31,6 @@ using control::ProximityInput;
 using control::SafetyState;
 using control::Transition;
 using Eigen::VectorXd;
-
-const model::Model& humanoid() {
-  static const model::Model m = [] {
-    model::LoadOptions options;
-    options.floating_base = true;
-    options.load_geometry = false;
-    return model::loadUrdf(testing::defaultHumanoid().urdf, options).model;
-  }();
-  return m;
-}
 
 int qIndex(const model::Model& m, const std::string& joint) {
   const int j = m.jointIndex(joint);

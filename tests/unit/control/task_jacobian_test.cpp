@@ -16,21 +16,10 @@
 
 #include "clearance/control/tasks.hpp"
 #include "clearance/model/kinematics.hpp"
-#include "clearance/model/urdf_loader.hpp"
-#include "robots.hpp"
+#include "humanoid_model.hpp"
 
 namespace clearance {
 namespace {
-
-const model::Model& humanoid() {
-  static const model::Model m = [] {
-    model::LoadOptions options;
-    options.floating_base = true;
-    options.load_geometry = false;
-    return model::loadUrdf(testing::defaultHumanoid().urdf, options).model;
-  }();
-  return m;
-}
 
 int link(const model::Model& m, const std::string& name) {
   const int l = m.linkIndex(name);
@@ -95,6 +84,21 @@ TEST_P(TaskJacobian, MatchesCentralDifferencesOfItsError) {
 
 const Eigen::Vector3d kAway(0.6, -0.4, 0.3);
 
+/// A gaze task of the head along `axis` (head frame) at a target placed at `target` in the
+/// head frame.
+JacobianCase gazeCase(const char* name, Eigen::Vector3d axis, Eigen::Vector3d target,
+                      double tolerance) {
+  return {name,
+          [axis, target](const model::Model& m, const model::Data& d) {
+            const int l = link(m, "head_link");
+            auto t = std::make_unique<control::GazeTask>("gaze", m, l, axis, 1.0);
+            const auto& R = d.link_rotation[static_cast<std::size_t>(l)];
+            t->setTarget(d.link_position[static_cast<std::size_t>(l)] + R * target);
+            return t;
+          },
+          tolerance};
+}
+
 std::vector<JacobianCase> jacobianCases() {
   return {
       JacobianCase{"position",
@@ -141,39 +145,12 @@ std::vector<JacobianCase> jacobianCases() {
                                                                    1.0, m.neutralConfiguration());
                    },
                    1e-7},
-      JacobianCase{"gaze, target ahead",
-                   [](const model::Model& m, const model::Data& d) {
-                     const int l = link(m, "head_link");
-                     auto t = std::make_unique<control::GazeTask>("gaze", m, l,
-                                                                  Eigen::Vector3d::UnitX(), 1.0);
-                     const auto& R = d.link_rotation[static_cast<std::size_t>(l)];
-                     t->setTarget(d.link_position[static_cast<std::size_t>(l)] +
-                                  R * Eigen::Vector3d(1.0, 0.3, -0.4));
-                     return t;
-                   },
-                   1e-7},
-      JacobianCase{"gaze, target to the side and behind",
-                   [](const model::Model& m, const model::Data& d) {
-                     const int l = link(m, "head_link");
-                     auto t = std::make_unique<control::GazeTask>("gaze", m, l,
-                                                                  Eigen::Vector3d(1, 1, 0), 1.0);
-                     const auto& R = d.link_rotation[static_cast<std::size_t>(l)];
-                     t->setTarget(d.link_position[static_cast<std::size_t>(l)] +
-                                  R * Eigen::Vector3d(-0.8, -0.2, 0.5));
-                     return t;
-                   },
-                   1e-7},
-      JacobianCase{"gaze, nearly aligned (θ ≈ 1e-4)",
-                   [](const model::Model& m, const model::Data& d) {
-                     const int l = link(m, "head_link");
-                     auto t = std::make_unique<control::GazeTask>("gaze", m, l,
-                                                                  Eigen::Vector3d::UnitX(), 1.0);
-                     const auto& R = d.link_rotation[static_cast<std::size_t>(l)];
-                     t->setTarget(d.link_position[static_cast<std::size_t>(l)] +
-                                  R * Eigen::Vector3d(1.0, 1e-4, 0.0));
-                     return t;
-                   },
-                   1e-6}};
+      gazeCase("gaze, target ahead", Eigen::Vector3d::UnitX(), Eigen::Vector3d(1.0, 0.3, -0.4),
+               1e-7),
+      gazeCase("gaze, target to the side and behind", Eigen::Vector3d(1, 1, 0),
+               Eigen::Vector3d(-0.8, -0.2, 0.5), 1e-7),
+      gazeCase("gaze, nearly aligned (θ ≈ 1e-4)", Eigen::Vector3d::UnitX(),
+               Eigen::Vector3d(1.0, 1e-4, 0.0), 1e-6)};
 }
 
 std::string caseName(const ::testing::TestParamInfo<JacobianCase>& param_info) {

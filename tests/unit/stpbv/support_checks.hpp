@@ -4,10 +4,21 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace clearance::testing {
+
+/// A file's bytes.
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
 
 /// `count` unit directions on a Fibonacci spiral (near uniform, deterministic).
 inline std::vector<Eigen::Vector3d> fibonacciDirections(int count) {

@@ -20,13 +20,6 @@ namespace ct = clearance::testing;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 bool sameBits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
@@ -81,7 +74,7 @@ TEST(SchIo, WrittenFilesReadBackBitForBit) {
     cg::writeStpBvText(built, dir + "/a.txt");
     const cg::StpBv read = cg::readStpBvText(dir + "/a.txt");
     cg::writeStpBvText(read, dir + "/b.txt");
-    EXPECT_EQ(slurp(dir + "/a.txt"), slurp(dir + "/b.txt"));
+    EXPECT_EQ(ct::slurp(dir + "/a.txt"), ct::slurp(dir + "/b.txt"));
     const auto& x = built.description();
     const auto& y = read.description();
     ASSERT_EQ(x.small_spheres.size(), y.small_spheres.size());

@@ -23,13 +23,6 @@ namespace ct = clearance::testing;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 void spit(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
 }
@@ -66,7 +59,7 @@ TEST(StpBvBinary, ReadsBackBitForBit) {
     // The text layout writes 17 significant digits: equal text is equal doubles.
     cg::writeStpBvText(built, dir + "/built.txt");
     cg::writeStpBvText(read, dir + "/read.txt");
-    EXPECT_EQ(slurp(dir + "/built.txt"), slurp(dir + "/read.txt"));
+    EXPECT_EQ(ct::slurp(dir + "/built.txt"), ct::slurp(dir + "/read.txt"));
     EXPECT_EQ(built.mergedBigSphereCount(), read.mergedBigSphereCount());
     cg::SupportHint h1, h2;
     for (const auto& v : ct::fibonacciDirections(2000))
@@ -80,7 +73,7 @@ TEST(StpBvBinary, RefusesWhatIsNotAGoodFileNamingWhy) {
   const cg::StpBv built = cg::buildStpBv(box(), {0.005, 1.0, true});
   const std::string good = dir + "/good.stpbv";
   cg::writeStpBvBinary(built.description(), good);
-  const std::string bytes = slurp(good);
+  const std::string bytes = ct::slurp(good);
 
   cg::writeStpBvText(built, dir + "/text.stpbv");
   expectRefused(dir + "/text.stpbv", "no CLRSTPB header");
