@@ -9,36 +9,10 @@ LevelStack::LevelStack(int max_levels, int max_rows_, int nv_) : nv(nv_), max_ro
   for (Level& level : levels) {
     level.J = Eigen::MatrixXd::Zero(max_rows, nv);
     level.r = Eigen::VectorXd::Zero(max_rows);
+    level.lower = Eigen::VectorXd::Zero(max_rows);
+    level.upper = Eigen::VectorXd::Zero(max_rows);
+    level.inequality.assign(static_cast<std::size_t>(max_rows), 0);
   }
-}
-
-ProjectionSolver::Eigensystem::Eigensystem(int m)
-    : tridiagonal(std::max(m, 1)),
-      solver(std::max(m, 1)),
-      diagonal(Eigen::VectorXd::Zero(m)),
-      subdiagonal(Eigen::VectorXd::Zero(std::max(m - 1, 0))),
-      workspace(Eigen::VectorXd::Zero(m)),
-      Q(Eigen::MatrixXd::Identity(m, m)),
-      values(Eigen::VectorXd::Zero(m)),
-      vectors(Eigen::MatrixXd::Identity(m, m)) {
-  if (m > 0) compute(Eigen::MatrixXd::Identity(m, m));  // sizes every internal buffer
-}
-
-void ProjectionSolver::Eigensystem::compute(const Eigen::MatrixXd& gram) noexcept {
-  const Eigen::Index m = gram.rows();
-  if (m == 1) {
-    values[0] = gram(0, 0);
-    vectors(0, 0) = 1.0;
-    return;
-  }
-  // G = Q T Qᵀ, T = Z Λ Zᵀ, so G = (Q Z) Λ (Q Z)ᵀ.
-  tridiagonal.compute(gram);
-  diagonal = tridiagonal.diagonal();
-  subdiagonal = tridiagonal.subDiagonal();
-  solver.computeFromTridiagonal(diagonal, subdiagonal, Eigen::ComputeEigenvectors);
-  tridiagonal.matrixQ().evalTo(Q, workspace);
-  values = solver.eigenvalues();
-  vectors.noalias() = Q * solver.eigenvectors();
 }
 
 ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping)

@@ -10,3 +10,5 @@ clearance_add_gtest(clearance_control_alloc_test SOURCES control_alloc_test.cpp
 
 clearance_add_gtest(clearance_task_jacobian_test SOURCES task_jacobian_test.cpp
   LIBS clearance_control)
+
+clearance_add_gtest(clearance_hqp_test SOURCES hqp_test.cpp LIBS clearance_control)

@@ -6,10 +6,11 @@
 // references of its tasks, in buffers sized once for max_levels x max_rows x nv.
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <Eigen/Householder>
 #include <limits>
 #include <vector>
+
+#include "clearance/control/eigensystem.hpp"
 
 namespace clearance::control {
 
@@ -20,6 +21,12 @@ struct LevelStack {
     Eigen::MatrixXd J;  ///< max_rows x nv; the first `rows` rows are used
     Eigen::VectorXd r;  ///< max_rows; the reference task velocities of those rows
     int rows = 0;
+    /// Inequality rows (the hierarchical QP's): where `inequality[k]`, row k asks
+    /// lower[k] ≤ J_k q̇ ≤ upper[k] (either may be infinite) instead of J_k q̇ = r[k]. The
+    /// projection solver has no inequalities: it solves every row as the equality on r, so a
+    /// task meant for both gives r a meaning too (see VelocityDamperTask).
+    Eigen::VectorXd lower, upper;
+    std::vector<unsigned char> inequality;
     /// Largest ‖Δq̇_i‖₂ this level may add (rad/s). A level whose exact step is longer gets the
     /// extra damping ε² that brings its step to this length (the trust-region step of
     /// Levenberg-Marquardt, Moré 1978); its projector stays undamped, so the levels below stay
@@ -53,6 +60,10 @@ struct SolveReport {
   std::vector<int> rank;             ///< singular values above the rank tolerance
   std::vector<bool> trimmed;         ///< the level's step was brought to the trust radius
   std::vector<double> step;          ///< ‖Δq̇_i‖₂, the level's share of q̇ (rad/s)
+  // The active-set solver's (0 for the projection solver).
+  int iterations = 0;        ///< active-set iterations of the solve, all levels
+  int active = 0;            ///< inequality rows active (at a bound) at the end
+  bool cap_reached = false;  ///< a level stopped at its iteration cap
 };
 
 class StackSolver {
@@ -125,19 +136,6 @@ class ProjectionSolver final : public StackSolver {
   void solveInNullSpaceBasis(const LevelStack::Level& level, SolveReport& report, std::size_t index,
                              Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
   static constexpr int kTrustIterations = 60;
-  /// The eigen-decomposition of an m x m Gram matrix, with every buffer it needs. Eigen's
-  /// SelfAdjointEigenSolver::compute allocates a Householder workspace on each call; this runs
-  /// its two stages (tridiagonalisation, implicit QL on the tridiagonal) with a kept workspace.
-  struct Eigensystem {
-    explicit Eigensystem(int m);
-    void compute(const Eigen::MatrixXd& gram) noexcept;
-    Eigen::Tridiagonalization<Eigen::MatrixXd> tridiagonal;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver;
-    Eigen::VectorXd diagonal, subdiagonal, workspace;
-    Eigen::MatrixXd Q;
-    Eigen::VectorXd values;   ///< ascending (σ²)
-    Eigen::MatrixXd vectors;  ///< columns, orthonormal
-  };
   std::vector<Eigen::MatrixXd> gram_;  ///< by size m: m x m
   std::vector<Eigensystem> eigen_;     ///< by size m
 };

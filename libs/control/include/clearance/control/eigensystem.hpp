@@ -1,0 +1,24 @@
+#pragma once
+// The eigen-decomposition of a small symmetric matrix with every buffer it needs, for the
+// solvers' Gram matrices. Eigen's SelfAdjointEigenSolver::compute allocates a Householder
+// workspace on each call; this runs its two stages (tridiagonalisation, implicit QL on the
+// tridiagonal) with a kept workspace, so compute() allocates nothing for its own size m.
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+namespace clearance::control {
+
+struct Eigensystem {
+  explicit Eigensystem(int m);
+  /// `gram`: m x m, symmetric.
+  void compute(const Eigen::MatrixXd& gram) noexcept;
+  Eigen::Tridiagonalization<Eigen::MatrixXd> tridiagonal;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver;
+  Eigen::VectorXd diagonal, subdiagonal, workspace;
+  Eigen::MatrixXd Q;
+  Eigen::VectorXd values;   ///< ascending
+  Eigen::MatrixXd vectors;  ///< columns, orthonormal
+};
+
+}  // namespace clearance::control

@@ -1,0 +1,360 @@
+#include "clearance/control/hqp_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace clearance::control {
+namespace {
+
+/// A working-set row whose remainder after Gram-Schmidt is below this share of its norm lies in
+/// the span of the rows before it (consistent, since the iterate satisfies both): it adds no
+/// direction and gets no multiplier.
+constexpr double kDependent = 1e-9;
+/// Steps along a row below this (in its units per unit step) do not move it toward its bound.
+constexpr double kParallel = 1e-14;
+
+}  // namespace
+
+HqpSolver::HqpSolver(int max_levels, int max_rows, int nv, HqpSettings settings)
+    : settings_(settings),
+      nv_(nv),
+      max_rows_(max_rows),
+      x_(Eigen::VectorXd::Zero(nv)),
+      p_(Eigen::VectorXd::Zero(nv)),
+      start_(Eigen::VectorXd::Zero(nv)),
+      grad_(Eigen::VectorXd::Zero(nv)),
+      hard_(Eigen::MatrixXd::Zero(max_levels * max_rows, nv)),
+      hard_lo_(Eigen::VectorXd::Zero(max_levels * max_rows)),
+      hard_hi_(Eigen::VectorXd::Zero(max_levels * max_rows)),
+      hard_state_(static_cast<std::size_t>(max_levels * max_rows), kFree),
+      hard_from_inequality_(static_cast<std::size_t>(max_levels * max_rows), 0),
+      Q_(Eigen::MatrixXd::Zero(nv, nv)),
+      L_(Eigen::MatrixXd::Zero(nv, nv)),
+      basis_of_(static_cast<std::size_t>(nv), -1),
+      coeff_(Eigen::VectorXd::Zero(nv)),
+      lambda_(Eigen::VectorXd::Zero(nv)),
+      rows_(Eigen::MatrixXd::Zero(max_rows, nv)),
+      target_(Eigen::VectorXd::Zero(max_rows)),
+      residual_(Eigen::VectorXd::Zero(max_rows)),
+      A_(Eigen::MatrixXd::Zero(max_rows, nv)),
+      T_(Eigen::MatrixXd::Zero(max_rows, nv)),
+      row_of_(static_cast<std::size_t>(max_rows), -1),
+      y_(Eigen::VectorXd::Zero(max_rows)),
+      level_state_(static_cast<std::size_t>(max_rows), kFree),
+      slack_(Eigen::VectorXd::Zero(max_rows)),
+      warm_(static_cast<std::size_t>(max_levels),
+            std::vector<unsigned char>(static_cast<std::size_t>(max_rows), kFree)),
+      warm_rows_(static_cast<std::size_t>(max_levels), -1),
+      P_(Eigen::MatrixXd::Identity(nv, nv)) {
+  gram_.resize(static_cast<std::size_t>(max_rows) + 1);
+  eigen_.reserve(static_cast<std::size_t>(max_rows) + 1);
+  for (int m = 0; m <= max_rows; ++m) {
+    gram_[static_cast<std::size_t>(m)] = Eigen::MatrixXd::Zero(m, m);
+    eigen_.emplace_back(m);
+  }
+}
+
+void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
+                      SolveReport& report) noexcept {
+  x_.setZero();
+  hard_count_ = 0;
+  report.iterations = 0;
+  report.active = 0;
+  report.cap_reached = false;
+  for (int i = 0; i < stack.count; ++i) {
+    const auto index = static_cast<std::size_t>(i);
+    report.min_singular[index] = 0.0;
+    report.damped[index] = false;
+    report.rank[index] = 0;
+    report.trimmed[index] = false;
+    report.step[index] = 0.0;
+    const LevelStack::Level& level = stack.levels[index];
+    if (level.rows == 0) continue;
+    start_ = x_;  // the level's share of q̇, for the report
+    report.iterations += solveLevel(&level, i, report);
+    report.step[index] = (x_ - start_).norm();
+    fixLevel(level, i);
+  }
+  report.iterations += solveLevel(nullptr, -1, report);
+  // Active: inequality rows on a bound at the end (in the working set, or tight there after a
+  // later level fixed the same direction), and the violated ones, fixed at what they reached.
+  for (int h = 0; h < hard_count_; ++h) {
+    const auto hs = static_cast<std::size_t>(h);
+    if (!hard_from_inequality_[hs]) continue;
+    const double s = hard_.row(h).dot(x_), tol = settings_.feasibility_tolerance * 10;
+    if (hard_state_[hs] != kFree || std::abs(s - hard_lo_[h]) <= tol ||
+        std::abs(s - hard_hi_[h]) <= tol)
+      ++report.active;
+  }
+  qdot = x_;
+}
+
+int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
+                          SolveReport& report) noexcept {
+  const int m = level ? level->rows : 0;
+  const double tol = settings_.feasibility_tolerance;
+  const bool warm = level && warm_rows_[static_cast<std::size_t>(level_index)] == m;
+  // The level's inequality rows start at a bound when they violate it, or when they ended the
+  // previous cycle there (warm start); their slack makes either start feasible.
+  for (int k = 0; k < m; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    level_state_[ks] = kFree;
+    slack_[k] = 0.0;
+    if (!level->inequality[ks]) continue;
+    const double s = level->J.row(k).dot(x_);
+    const unsigned char before = warm ? warm_[static_cast<std::size_t>(level_index)][ks] : static_cast<unsigned char>(kFree);
+    if (std::isfinite(level->lower[k]) && (s < level->lower[k] - tol || before == kLower)) {
+      level_state_[ks] = kLower;
+      slack_[k] = s - level->lower[k];
+    } else if (std::isfinite(level->upper[k]) && (s > level->upper[k] + tol || before == kUpper)) {
+      level_state_[ks] = kUpper;
+      slack_[k] = s - level->upper[k];
+    }
+  }
+
+  for (int iteration = 0; iteration < settings_.max_iterations; ++iteration) {
+    buildBasis();
+    // The equality-constrained step on this working set.
+    int n = 0;
+    for (int k = 0; k < m; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      if (level->inequality[ks] && level_state_[ks] == kFree) continue;
+      rows_.row(n) = level->J.row(k);
+      target_[n] = !level->inequality[ks]        ? level->r[k]
+                   : level_state_[ks] == kLower ? level->lower[k]
+                                                : level->upper[k];
+      row_of_[static_cast<std::size_t>(n)] = k;
+      ++n;
+    }
+    if (!level) {
+      // The least-norm point of the lexicographic optimum: p = −(I − QᵀQ) x.
+      p_ = -x_;
+      if (basis_ > 0) p_.noalias() += Q_.topRows(basis_).transpose() * (Q_.topRows(basis_) * x_);
+    } else if (n == 0) {
+      p_.setZero();
+    } else {
+      leastSquaresStep(n, level, level_index, report);
+    }
+
+    // Ratio test: the first bound the step meets, of a hard row or of one of the level's free
+    // inequality rows (whose slack goes to 0 along the step: v(α) = (1 − α) v).
+    double alpha = 1.0;
+    int block_hard = -1, block_row = -1;
+    unsigned char block_state = kFree;
+    for (int h = 0; h < hard_count_; ++h) {
+      if (hard_state_[static_cast<std::size_t>(h)] != kFree) continue;
+      const double ap = hard_.row(h).dot(p_);
+      if (std::abs(ap) <= kParallel) continue;
+      const double ax = hard_.row(h).dot(x_);
+      const double bound = ap < 0 ? hard_lo_[h] : hard_hi_[h];
+      if (!std::isfinite(bound)) continue;
+      const double t = std::max(0.0, (bound - ax) / ap);
+      if (t < alpha) {
+        alpha = t;
+        block_hard = h;
+        block_row = -1;
+        block_state = ap < 0 ? kLower : kUpper;
+      }
+    }
+    for (int k = 0; k < m; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      if (!level->inequality[ks] || level_state_[ks] != kFree) continue;
+      const double d = level->J.row(k).dot(p_) + slack_[k];
+      if (std::abs(d) <= kParallel) continue;
+      const double value = level->J.row(k).dot(x_) - slack_[k];
+      const double bound = d < 0 ? level->lower[k] : level->upper[k];
+      if (!std::isfinite(bound)) continue;
+      const double t = std::max(0.0, (bound - value) / d);
+      if (t < alpha) {
+        alpha = t;
+        block_row = k;
+        block_hard = -1;
+        block_state = d < 0 ? kLower : kUpper;
+      }
+    }
+    x_.noalias() += alpha * p_;
+    for (int k = 0; k < m; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      if (!level->inequality[ks]) continue;
+      if (level_state_[ks] == kFree)
+        slack_[k] *= 1.0 - alpha;
+      else
+        slack_[k] = level->J.row(k).dot(x_) -
+                    (level_state_[ks] == kLower ? level->lower[k] : level->upper[k]);
+    }
+    if (block_hard >= 0) {
+      hard_state_[static_cast<std::size_t>(block_hard)] = block_state;
+      continue;
+    }
+    if (block_row >= 0) {
+      level_state_[static_cast<std::size_t>(block_row)] = block_state;
+      slack_[block_row] = 0.0;  // on its bound, exactly
+      continue;
+    }
+
+    // A full step: optimal on this working set. Multipliers decide whether it is optimal.
+    if (!level) {
+      grad_ = x_;
+    } else {
+      grad_.setZero();
+      for (int j = 0; j < n; ++j)
+        grad_ += (rows_.row(j).dot(x_) - target_[j]) * rows_.row(j).transpose();
+    }
+    multipliers();
+    double worst = settings_.dual_tolerance;
+    int drop_hard = -1, drop_row = -1;
+    for (int b = 0; b < basis_; ++b) {
+      const int h = basis_of_[static_cast<std::size_t>(b)];
+      const unsigned char s = hard_state_[static_cast<std::size_t>(h)];
+      const double wrong = s == kLower ? -lambda_[b] : s == kUpper ? lambda_[b] : 0.0;
+      if (wrong > worst) {
+        worst = wrong;
+        drop_hard = h;
+        drop_row = -1;
+      }
+    }
+    for (int k = 0; k < m; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      if (!level->inequality[ks] || level_state_[ks] == kFree) continue;
+      // At a lower bound the multiplier is −v: a row that the objective would pull inside its
+      // bounds (v > 0) leaves the working set; at an upper bound, +v.
+      const double wrong = level_state_[ks] == kLower ? slack_[k] : -slack_[k];
+      if (wrong > worst) {
+        worst = wrong;
+        drop_row = k;
+        drop_hard = -1;
+      }
+    }
+    if (drop_hard >= 0) {
+      hard_state_[static_cast<std::size_t>(drop_hard)] = kFree;
+    } else if (drop_row >= 0) {
+      level_state_[static_cast<std::size_t>(drop_row)] = kFree;
+    } else {
+      return iteration + 1;
+    }
+  }
+  report.cap_reached = true;
+  return settings_.max_iterations;
+}
+
+void HqpSolver::buildBasis() noexcept {
+  basis_ = 0;
+  for (int h = 0; h < hard_count_ && basis_ < nv_; ++h) {
+    if (hard_state_[static_cast<std::size_t>(h)] == kFree) continue;
+    auto w = Q_.row(basis_);
+    w = hard_.row(h);
+    const double norm = w.norm();
+    auto c = coeff_.head(basis_);
+    c.setZero();
+    for (int pass = 0; pass < 2; ++pass) {  // twice is enough (Giraud et al. 2005)
+      for (int j = 0; j < basis_; ++j) {
+        const double cj = Q_.row(j).dot(w);
+        w -= cj * Q_.row(j);
+        c[j] += cj;
+      }
+    }
+    const double rest = w.norm();
+    if (!(rest > kDependent * norm)) continue;
+    w /= rest;
+    L_.row(basis_).head(basis_) = c.transpose();
+    L_(basis_, basis_) = rest;
+    basis_of_[static_cast<std::size_t>(basis_)] = h;
+    ++basis_;
+  }
+}
+
+void HqpSolver::multipliers() noexcept {
+  // grad = Σ_b λ_b a_b with a_b = Σ_j L(b, j) Q_j: Lᵀ λ = Q grad, an upper-triangular solve.
+  auto c = coeff_.head(basis_);
+  c.noalias() = Q_.topRows(basis_) * grad_;
+  for (int b = basis_ - 1; b >= 0; --b) {
+    double s = c[b];
+    for (int k = b + 1; k < basis_; ++k) s -= L_(k, b) * lambda_[k];
+    lambda_[b] = s / L_(b, b);
+  }
+}
+
+void HqpSolver::leastSquaresStep(int m, const LevelStack::Level* level, int level_index,
+                                 SolveReport& report) noexcept {
+  // A = rows (I − QᵀQ); p = A⁺ (target − rows x), through the m x m Gram A Aᵀ = U Σ² Uᵀ with
+  // the projection solver's variable damping below the threshold and the level's step damping.
+  auto A = A_.topRows(m);
+  A = rows_.topRows(m);
+  if (basis_ > 0) {
+    auto T = T_.topLeftCorner(m, basis_);
+    T.noalias() = rows_.topRows(m) * Q_.topRows(basis_).transpose();
+    A.noalias() -= T * Q_.topRows(basis_);
+  }
+  auto res = residual_.head(m);
+  res = target_.head(m);
+  res.noalias() -= rows_.topRows(m) * x_;
+  Eigen::MatrixXd& G = gram_[static_cast<std::size_t>(m)];
+  G.noalias() = A * A.transpose();
+  Eigensystem& eig = eigen_[static_cast<std::size_t>(m)];
+  eig.compute(G);
+  auto y = y_.head(m);
+  y.noalias() = eig.vectors.transpose() * res;
+  const DampingSettings& d = settings_.damping;
+  const double t = d.threshold, g = level->goal_damping;
+  const double largest = std::max(eig.values[m - 1], 0.0);
+  const double zero = d.rank_tolerance * d.rank_tolerance * std::max(largest, 1.0);
+  const auto index = static_cast<std::size_t>(level_index);
+  double min_sigma = 0.0;
+  int rank = 0;
+  bool damped = false;
+  for (int k = 0; k < m; ++k) {
+    const double s2 = std::max(eig.values[k], 0.0);
+    if (s2 <= zero) {
+      y[k] = 0.0;
+      continue;
+    }
+    const double sigma = std::sqrt(s2);
+    ++rank;
+    if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
+    double eps2 = 0.0;
+    if (sigma < t) eps2 = d.damping * d.damping * (1.0 - s2 / (t * t));
+    if (sigma < g) eps2 = std::max(eps2, g * g * (1.0 - s2 / (g * g)));
+    damped = damped || eps2 > 0.0;
+    y[k] /= s2 + eps2;
+  }
+  report.min_singular[index] = min_sigma;
+  report.rank[index] = rank;
+  report.damped[index] = report.damped[index] || damped;
+  auto u = residual_.head(m);  // res is no longer needed
+  u.noalias() = eig.vectors * y;
+  p_.noalias() = A.transpose() * u;
+}
+
+void HqpSolver::fixLevel(const LevelStack::Level& level, int level_index) noexcept {
+  const double tol = settings_.feasibility_tolerance;
+  auto& warm = warm_[static_cast<std::size_t>(level_index)];
+  warm_rows_[static_cast<std::size_t>(level_index)] = level.rows;
+  for (int k = 0; k < level.rows; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    warm[ks] = level.inequality[ks] ? level_state_[ks] : static_cast<unsigned char>(kFree);
+    if (!(level.J.row(k).squaredNorm() > 0)) continue;  // a row of zeros constrains nothing
+    const int h = hard_count_++;
+    const auto hs = static_cast<std::size_t>(h);
+    hard_.row(h) = level.J.row(k);
+    hard_from_inequality_[hs] = level.inequality[ks];
+    const double s = hard_.row(h).dot(x_);
+    if (!level.inequality[ks] || (level_state_[ks] != kFree && std::abs(slack_[k]) > tol)) {
+      // An equality, or an inequality the level could not satisfy: it keeps what it reached.
+      hard_lo_[h] = hard_hi_[h] = s;
+      hard_state_[hs] = kFixed;
+    } else {
+      hard_lo_[h] = level.lower[k];
+      hard_hi_[h] = level.upper[k];
+      hard_state_[hs] = level_state_[ks];
+    }
+  }
+}
+
+const Eigen::MatrixXd& HqpSolver::nullSpaceProjector() const {
+  P_.setIdentity();
+  if (basis_ > 0) P_.noalias() -= Q_.topRows(basis_).transpose() * Q_.topRows(basis_);
+  return P_;
+}
+
+}  // namespace clearance::control
