@@ -1,6 +1,6 @@
 // clearance sim --config DEPLOYMENT.yaml [--scenario FILE] [--out DIR] [--no-avoidance]
 //               [--proximity-lag N] [--transition plain|joint|task] [--event NAME@T]...
-//               [--volumes stpbv|hull] [--json]
+//               [--volumes stpbv|hull] [--solver projection|hqp] [--json]
 // Runs a scenario in one process with a fixed time step: the simulated robot, proximity, the
 // controller and the sequencer. Progress on stderr; the summary JSON on stdout. Exit 0 when the
 // scenario's success clauses hold, 1 when it ran but did not succeed, 2 on bad input.
@@ -14,8 +14,9 @@ namespace clearance::cli {
 namespace {
 
 int runSim(const std::vector<std::string>& argv) {
-  const Args args(argv, {"no-avoidance", "json", "quiet"},
-                  {"config", "scenario", "out", "proximity-lag", "transition", "event", "volumes"});
+  const Args args(
+      argv, {"no-avoidance", "json", "quiet"},
+      {"config", "scenario", "out", "proximity-lag", "transition", "event", "volumes", "solver"});
   sequencer::SimOptions options;
   options.deployment = args.require("config");
   options.scenario = args.get("scenario").value_or("");
@@ -30,6 +31,9 @@ int runSim(const std::vector<std::string>& argv) {
   }
   options.transition = args.get("transition").value_or("");
   options.volumes = args.get("volumes").value_or("");
+  options.solver = args.get("solver").value_or("");
+  if (!options.solver.empty() && options.solver != "projection" && options.solver != "hqp")
+    throw UsageError("--solver: expected projection or hqp, got '" + options.solver + "'");
   if (!options.volumes.empty() && options.volumes != "stpbv" && options.volumes != "hull")
     throw UsageError("--volumes: expected stpbv or hull, got '" + options.volumes + "'");
   for (const std::string& e : args.all("event")) {

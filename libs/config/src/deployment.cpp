@@ -46,10 +46,31 @@ void readRobot(const YamlReader& in, const YAML::Node& node, RobotConfig& out) {
 
 void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& out) {
   in.onlyKeys(node, "control",
-              {"rate_hz", "lambda", "mu", "kappa", "collision_rows", "damping", "damping_threshold",
-               "max_acceleration", "staleness_states", "stop_ramp", "max_levels", "max_rows",
-               "velocity_limit_scale", "joint_limit_margin", "collision_gain", "transition",
-               "trust_radius", "goal_damping"});
+              {"rate_hz",
+               "lambda",
+               "mu",
+               "kappa",
+               "collision_rows",
+               "damping",
+               "damping_threshold",
+               "max_acceleration",
+               "staleness_states",
+               "stop_ramp",
+               "max_levels",
+               "max_rows",
+               "velocity_limit_scale",
+               "joint_limit_margin",
+               "collision_gain",
+               "transition",
+               "trust_radius",
+               "goal_damping",
+               "solver",
+               "hqp_max_iterations",
+               "acceleration_bounds",
+               "position_bound_gain",
+               "damper_damping",
+               "damper_security",
+               "damper_rows"});
   const auto positive = [&](const char* key, double& value, const char* unit) {
     if (const auto n = node[key]) value = in.positive(n, std::string("control.") + key, unit);
   };
@@ -84,6 +105,26 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
     if (out.transition != "task" && out.transition != "joint" && out.transition != "plain")
       in.fail(n, "control.transition", "'" + out.transition + "'; expected task, joint or plain");
   }
+  if (const auto n = node["solver"]) {
+    out.solver = in.text(n, "control.solver");
+    if (out.solver != "projection" && out.solver != "hqp")
+      in.fail(n, "control.solver", "'" + out.solver + "'; expected projection or hqp");
+  }
+  if (const auto n = node["hqp_max_iterations"])
+    out.hqp_max_iterations =
+        static_cast<int>(in.integer(n, "control.hqp_max_iterations", 1, 10000));
+  if (const auto n = node["acceleration_bounds"]) {
+    const std::string v = in.text(n, "control.acceleration_bounds");
+    if (v != "true" && v != "false")
+      in.fail(n, "control.acceleration_bounds", "'" + v + "'; expected true or false");
+    out.acceleration_bounds = v == "true";
+  }
+  positive("position_bound_gain", out.position_bound_gain, "1/s");
+  positive("damper_damping", out.damper_damping, "m/s");
+  if (const auto n = node["damper_security"])
+    out.damper_security = in.nonNegative(n, "control.damper_security");
+  if (const auto n = node["damper_rows"])
+    out.damper_rows = static_cast<int>(in.integer(n, "control.damper_rows", 1, 1024));
   if (out.rate_hz > 100000) in.fail(node["rate_hz"], "control.rate_hz", "expected at most 100 kHz");
 }
 

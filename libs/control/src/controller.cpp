@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "clearance/control/hqp_solver.hpp"
 #include "clearance/model/kinematics.hpp"
 
 namespace clearance::control {
@@ -52,12 +53,16 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
     : model_(model),
       settings_(settings),
       pair_capacity_(pair_capacity),
-      solver_(solver ? std::move(solver)
-                     : std::make_unique<ProjectionSolver>(settings.max_rows, model.nv,
-                                                          settings.damping)),
+      solver_(
+          solver ? std::move(solver)
+          : settings.solver == SolverKind::Hqp
+              ? std::unique_ptr<StackSolver>(std::make_unique<HqpSolver>(
+                    settings.max_levels + 1, std::max(settings.max_rows, model.nv), model.nv,
+                    HqpSettings{settings.damping, settings.hqp_max_iterations}))
+              : std::make_unique<ProjectionSolver>(settings.max_rows, model.nv, settings.damping)),
       kinematics_(model),
-      stack_(settings.max_levels, settings.max_rows, model.nv),
-      solve_report_(settings.max_levels),
+      stack_(settings.max_levels + 1, std::max(settings.max_rows, model.nv), model.nv),
+      solve_report_(settings.max_levels + 1),
       velocity_limit_(Eigen::VectorXd::Constant(model.nv, std::numeric_limits<double>::infinity())),
       joint_blend_(Eigen::VectorXd::Zero(model.nv)),
       constraint_basis_(Eigen::MatrixXd::Zero(settings.max_rows, model.nv)),
@@ -68,7 +73,7 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
       command_(Eigen::VectorXd::Zero(model.nv)),
       previous_(Eigen::VectorXd::Zero(model.nv)),
       nominal_(Eigen::VectorXd::Zero(model.nv)),
-      scratch_(Eigen::VectorXd::Zero(settings.max_rows)) {
+      scratch_(Eigen::VectorXd::Zero(std::max(settings.max_rows, model.nv))) {
   if (!(settings.dt > 0)) throw std::invalid_argument("controller: dt must be positive");
   if (settings.staleness_states < 3)
     throw std::invalid_argument("controller: staleness bound must be at least 3 states");
@@ -89,6 +94,57 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
   // The ramp sheds at most q̈_max·dt per step: it lengthens to ‖q̇_max‖∞ / q̈_max when the
   // configured time is too short for the fastest joint.
   stop_ramp_ = std::max(settings.stop_ramp, vmax / settings.max_acceleration);
+  joint_bounds_ = settings.solver == SolverKind::Hqp;
+  for (const model::Joint& j : model.joints) {
+    if (j.v_index < 0) continue;
+    for (int k = 0; k < j.nv(); ++k) {
+      VelocityBound b;
+      b.v = j.v_index + k;
+      const bool floating = j.type == model::JointType::Floating;
+      b.q = floating ? -1 : j.q_index;
+      b.lower = floating ? -std::numeric_limits<double>::infinity() : j.lower;
+      b.upper = floating ? std::numeric_limits<double>::infinity() : j.upper;
+      b.velocity = velocity_limit_[b.v];
+      velocity_bounds_.push_back(b);
+    }
+  }
+  bound_lo_ = Eigen::VectorXd::Zero(model.nv);
+  bound_hi_ = Eigen::VectorXd::Zero(model.nv);
+}
+
+void Controller::setJointBounds(const Eigen::VectorXd& carried) noexcept {
+  // Position limits as velocity bounds (q̇ ≥ k (q_min − q): a limit is approached no faster
+  // than exponentially), velocity limits, and the acceleration bound |q̇ − q̇(τ⁻)| ≤ q̈_max·dt on
+  // the solver's part of q̇ (q̇ − carried). Where the acceleration bound cannot meet the others
+  // (a joint still faster than a limit allows), it wins: the joint decelerates at q̈_max.
+  constexpr double kShare = 0.999;  // of q̈_max·dt: rounding never takes a step past it
+  const double inf = std::numeric_limits<double>::infinity();
+  const double a = kShare * settings_.max_acceleration * settings_.dt;
+  const double k = settings_.position_bound_gain;
+  for (const VelocityBound& b : velocity_bounds_) {
+    double lo = -b.velocity, hi = b.velocity;
+    if (b.q >= 0) {
+      if (std::isfinite(b.lower)) lo = std::max(lo, k * (b.lower - q_current_[b.q]));
+      if (std::isfinite(b.upper)) hi = std::min(hi, k * (b.upper - q_current_[b.q]));
+      if (lo > hi) lo = hi = 0.5 * (lo + hi);  // outside a limit: back toward the range
+    }
+    lo -= carried[b.v];
+    hi -= carried[b.v];
+    if (settings_.acceleration_bounds) {
+      const double from = previous_[b.v] - carried[b.v];
+      const double alo = from - a, ahi = from + a;
+      if (hi < alo) {
+        lo = hi = alo;
+      } else if (lo > ahi) {
+        lo = hi = ahi;
+      } else {
+        lo = std::max(lo, alo);
+        hi = std::min(hi, ahi);
+      }
+    }
+    bound_lo_[b.v] = std::isfinite(lo) ? lo : -inf;
+    bound_hi_[b.v] = std::isfinite(hi) ? hi : inf;
+  }
 }
 
 void Controller::push(std::unique_ptr<Task> task, int level) {
@@ -219,6 +275,22 @@ void Controller::correctSamples(const ProximityInput& proximity,
 
 void Controller::assemble(double decay) noexcept {
   stack_.count = 0;
+  if (joint_bounds_) {
+    LevelStack::Level& B = stack_.levels[0];
+    stack_.count = 1;
+    B.rows = static_cast<int>(velocity_bounds_.size());
+    B.trust_radius = std::numeric_limits<double>::infinity();
+    B.goal_damping = 0.0;
+    B.J.topRows(B.rows).setZero();
+    for (int r = 0; r < B.rows; ++r) {
+      const int v = velocity_bounds_[static_cast<std::size_t>(r)].v;
+      B.J(r, v) = 1.0;
+      B.inequality[static_cast<std::size_t>(r)] = 1;
+      B.lower[r] = bound_lo_[v];
+      B.upper[r] = bound_hi_[v];
+      B.r[r] = 0.0;
+    }
+  }
   int current = 0;
   bool below_constraint = false, constraint_seen = false;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
@@ -238,6 +310,14 @@ void Controller::assemble(double decay) noexcept {
     L.J.middleRows(L.rows, m) = e.task->jacobian();
     L.r.segment(L.rows, m) = e.task->reference();
     if (decay != 0.0) L.r.segment(L.rows, m) += decay * offsets_[i].head(m);
+    const auto& inequality = e.task->inequality();
+    for (int k = 0; k < m; ++k)
+      L.inequality[static_cast<std::size_t>(L.rows + k)] =
+          inequality.empty() ? 0 : inequality[static_cast<std::size_t>(k)];
+    if (!inequality.empty()) {
+      L.lower.segment(L.rows, m) = e.task->lower();
+      L.upper.segment(L.rows, m) = e.task->upper();
+    }
     L.rows += m;
   }
 }
@@ -321,7 +401,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   context.time = time_;
   context.previous_command = &previous_;
   ConstraintRows::Changes rows;
-  int level_index = -1, previous_level = 0;
+  int level_index = joint_bounds_ ? 0 : -1, previous_level = 0;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     Entry& e = entries_[i];
     if (i == 0 || e.level != previous_level) ++level_index;
@@ -344,6 +424,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
 
   const auto t0 = Clock::now();
   if (pending_ != Change::None) {
+    if (joint_bounds_) setJointBounds(blend_term_.setZero());
     assemble(0.0);
     solver_->solve(stack_, nominal_, solve_report_);
     report_.plain_jump = (nominal_ - previous_).lpNorm<Eigen::Infinity>();
@@ -386,8 +467,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
         decay = 0.0;
       }
     }
-    assemble(decay);
-    solver_->solve(stack_, command_, solve_report_);
+    blend_term_.setZero();
     if (decay != 0.0) {
       // The blend carries q̇(τ⁻) outside the hierarchy; along the constraint rows it would carry
       // the approach a row is braking (JVRC-1's stress run: a release started a blend that drove
@@ -395,6 +475,11 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
       // velocity, which their braking law keeps continuous; the blend acts beside them.
       blend_term_ = decay * joint_blend_;
       removeConstraintComponent(blend_term_);
+    }
+    if (joint_bounds_) setJointBounds(blend_term_);
+    assemble(decay);
+    solver_->solve(stack_, command_, solve_report_);
+    if (decay != 0.0) {
       command_ += blend_term_;
       // The joint-space term is the only part of q̇ outside the hierarchy: its effect on each
       // level's task velocities is the priority violation of the blend.
@@ -408,11 +493,18 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   }
   report_.solver_time_us = microseconds(t0, Clock::now());
 
-  // Joint velocity limits by uniform scaling, which keeps the direction (and the priorities).
+  // Joint velocity limits by uniform scaling, which keeps the direction (and the priorities);
+  // the hierarchical QP has them as bounds of its top level instead.
   double scale = 1.0;
-  for (Eigen::Index v = 0; v < command_.size(); ++v)
+  for (Eigen::Index v = 0; v < command_.size() && !joint_bounds_; ++v)
     if (std::abs(command_[v]) > velocity_limit_[v])
       scale = std::min(scale, velocity_limit_[v] / std::abs(command_[v]));
+  if (joint_bounds_ && settings_.acceleration_bounds &&
+      (command_ - previous_).lpNorm<Eigen::Infinity>() >=
+          0.998 * settings_.max_acceleration * settings_.dt) {
+    report_.acceleration_bound = true;
+    ++acceleration_bound_steps_;
+  }
   if (scale < 1.0) {
     command_ *= scale;
     ++saturations_;

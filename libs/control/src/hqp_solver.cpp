@@ -23,6 +23,7 @@ HqpSolver::HqpSolver(int max_levels, int max_rows, int nv, HqpSettings settings)
       x_(Eigen::VectorXd::Zero(nv)),
       p_(Eigen::VectorXd::Zero(nv)),
       start_(Eigen::VectorXd::Zero(nv)),
+      last_(Eigen::VectorXd::Zero(nv)),
       grad_(Eigen::VectorXd::Zero(nv)),
       hard_(Eigen::MatrixXd::Zero(max_levels * max_rows, nv)),
       hard_lo_(Eigen::VectorXd::Zero(max_levels * max_rows)),
@@ -57,7 +58,10 @@ HqpSolver::HqpSolver(int max_levels, int max_rows, int nv, HqpSettings settings)
 
 void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
                       SolveReport& report) noexcept {
-  x_.setZero();
+  // The lexicographic optimum does not depend on where the active-set search starts; the
+  // previous cycle's q̇ is usually close to it (few bounds cross on the way: JVRC-1's ball run
+  // took 70 iterations a cycle from q̇ = 0, with the acceleration box of the joint bounds).
+  x_ = last_;
   hard_count_ = 0;
   report.iterations = 0;
   report.active = 0;
@@ -88,6 +92,7 @@ void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
       ++report.active;
   }
   qdot = x_;
+  last_ = x_;
 }
 
 int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
@@ -103,7 +108,8 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
     slack_[k] = 0.0;
     if (!level->inequality[ks]) continue;
     const double s = level->J.row(k).dot(x_);
-    const unsigned char before = warm ? warm_[static_cast<std::size_t>(level_index)][ks] : static_cast<unsigned char>(kFree);
+    const unsigned char before =
+        warm ? warm_[static_cast<std::size_t>(level_index)][ks] : static_cast<unsigned char>(kFree);
     if (std::isfinite(level->lower[k]) && (s < level->lower[k] - tol || before == kLower)) {
       level_state_[ks] = kLower;
       slack_[k] = s - level->lower[k];
@@ -121,7 +127,7 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
       const auto ks = static_cast<std::size_t>(k);
       if (level->inequality[ks] && level_state_[ks] == kFree) continue;
       rows_.row(n) = level->J.row(k);
-      target_[n] = !level->inequality[ks]        ? level->r[k]
+      target_[n] = !level->inequality[ks]       ? level->r[k]
                    : level_state_[ks] == kLower ? level->lower[k]
                                                 : level->upper[k];
       row_of_[static_cast<std::size_t>(n)] = k;
@@ -130,7 +136,10 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
     if (!level) {
       // The least-norm point of the lexicographic optimum: p = −(I − QᵀQ) x.
       p_ = -x_;
-      if (basis_ > 0) p_.noalias() += Q_.topRows(basis_).transpose() * (Q_.topRows(basis_) * x_);
+      if (basis_ > 0) {
+        coeff_.head(basis_).noalias() = Q_.topRows(basis_) * x_;
+        p_.noalias() += Q_.topRows(basis_).transpose() * coeff_.head(basis_);
+      }
     } else if (n == 0) {
       p_.setZero();
     } else {
@@ -270,7 +279,8 @@ void HqpSolver::multipliers() noexcept {
   c.noalias() = Q_.topRows(basis_) * grad_;
   for (int b = basis_ - 1; b >= 0; --b) {
     double s = c[b];
-    for (int k = b + 1; k < basis_; ++k) s -= L_(k, b) * lambda_[k];
+    for (int k = b + 1; k < basis_; ++k)
+      s -= L_(k, b) * lambda_[k];
     lambda_[b] = s / L_(b, b);
   }
 }

@@ -58,6 +58,14 @@ class Run {
         throw config::ConfigError("--transition: '" + options.transition +
                                   "'; expected task, joint or plain");
     }
+    if (!options.solver.empty()) {
+      if (options.solver == "projection")
+        settings_.solver = control::SolverKind::Projection;
+      else if (options.solver == "hqp")
+        settings_.solver = control::SolverKind::Hqp;
+      else
+        throw config::ConfigError("--solver: '" + options.solver + "'; expected projection or hqp");
+    }
     if (options.proximity_lag < 0 || options.proximity_lag >= settings_.staleness_states)
       throw config::ConfigError(
           "--proximity-lag " + std::to_string(options.proximity_lag) +
@@ -162,7 +170,7 @@ class Run {
   std::map<control::PairKey, SimResult::PairStats> pair_stats_;
   std::map<control::PairKey, double> previous_distance_, crossing_time_;
   std::map<control::PairKey, Eigen::VectorXd> previous_gradient_;
-  std::vector<double> solver_us_, proximity_us_;
+  std::vector<double> solver_us_, proximity_us_, iterations_, active_;
   Eigen::VectorXd last_command_;
   double last_dq_step_ = 0.0;
   double base_start_ = 0.0;
@@ -300,6 +308,9 @@ SimResult Run::run() {
     const Eigen::VectorXd& command = controller_->step(state, input);
     const control::StepReport& rep = controller_->report();
     solver_us_.push_back(rep.solver_time_us);
+    iterations_.push_back(controller_->solveReport().iterations);
+    active_.push_back(controller_->solveReport().active);
+    if (controller_->solveReport().cap_reached) ++result_.solver.cap_reached;
     if (before != rep.safety)
       result_.safety.push_back(
           {t, std::string(control::safetyStateName(rep.safety)) +
@@ -418,6 +429,12 @@ void Run::finish() {
     if (p.min_distance < 0.1) result_.pairs.push_back(p);
   result_.saturations = controller_->saturations();
   result_.limited_steps = controller_->limitedSteps();
+  result_.solver.name = settings_.solver == control::SolverKind::Hqp ? "hqp" : "projection";
+  result_.solver.iterations_median = percentile(iterations_, 0.5);
+  result_.solver.iterations_max = percentile(iterations_, 1.0);
+  result_.solver.active_median = percentile(active_, 0.5);
+  result_.solver.active_max = percentile(active_, 1.0);
+  result_.solver.acceleration_bound_steps = controller_->accelerationBoundSteps();
   result_.solver_median_us = percentile(solver_us_, 0.5);
   result_.solver_p99_us = percentile(solver_us_, 0.99);
   result_.proximity_median_us = percentile(proximity_us_, 0.5);

@@ -29,11 +29,13 @@ std::string StackEditor::apply(const Action& a, double t, const Eigen::VectorXd&
   build.q = &q;
   build.reference = system_.setup.referenceConfiguration();
   const int max_levels = controller_.settings().max_levels;
+  const bool hqp = controller_.settings().solver == control::SolverKind::Hqp;
+  build.hqp = hqp;
   const auto checkLevel = [&](int level) {
     if (level < 0 || level >= max_levels)
-      throw std::invalid_argument("level " + std::to_string(level) + " is beyond the maximum: " +
-                                  "expected 0 <= level < control.max_levels = " +
-                                  std::to_string(max_levels));
+      throw std::invalid_argument(
+          "level " + std::to_string(level) + " is beyond the maximum: " +
+          "expected 0 <= level < control.max_levels = " + std::to_string(max_levels));
   };
   const auto checkGain = [](const std::optional<double>& gain) {
     if (gain && !(*gain > 0))
@@ -42,6 +44,8 @@ std::string StackEditor::apply(const Action& a, double t, const Eigen::VectorXd&
   switch (a.kind) {
     case Action::Kind::Push: {
       if (no_avoidance_ && a.task.type == "collision") return {};
+      // The hierarchical QP bounds the joints at its top level instead of gradient projection.
+      if (hqp && a.task.type == "joint_limits") return {};
       checkLevel(a.task.level);
       checkGain(a.task.gain);
       if (controller_.find(a.task.name))
@@ -53,7 +57,7 @@ std::string StackEditor::apply(const Action& a, double t, const Eigen::VectorXd&
     }
     case Action::Kind::Remove:
       if (!controller_.find(a.name)) {
-        if (no_avoidance_) return {};
+        if (no_avoidance_ || hqp) return {};
         throw std::invalid_argument("no task '" + a.name + "' in the stack");
       }
       if (walk_ && (a.name == walk_->leftTask() || a.name == walk_->rightTask() ||

@@ -62,6 +62,12 @@ std::string summaryJson(const SimResult& r, bool with_timing) {
   out["support_foot_error"] = r.support_foot_error;
   out["swing_foot_error"] = r.swing_foot_error;
   out["notes"] = r.notes;
+  out["solver"] = {
+      {"name", r.solver.name},
+      {"iterations", {{"median", r.solver.iterations_median}, {"max", r.solver.iterations_max}}},
+      {"active_constraints", {{"median", r.solver.active_median}, {"max", r.solver.active_max}}},
+      {"cap_reached", r.solver.cap_reached},
+      {"acceleration_bound_steps", r.solver.acceleration_bound_steps}};
   if (with_timing) {
     out["solver_time_us"] = {{"median", r.solver_median_us}, {"p99", r.solver_p99_us}};
     out["proximity_time_us"] = {{"median", r.proximity_median_us}, {"p99", r.proximity_p99_us}};

@@ -23,6 +23,10 @@ control::ControllerSettings controllerSettings(const config::ControlConfig& c) {
   s.damping.damping = c.damping;
   s.trust_radius = c.trust_radius;
   s.goal_damping = c.goal_damping;
+  s.solver = c.solver == "hqp" ? control::SolverKind::Hqp : control::SolverKind::Projection;
+  s.hqp_max_iterations = c.hqp_max_iterations;
+  s.acceleration_bounds = c.acceleration_bounds;
+  s.position_bound_gain = c.position_bound_gain;
   return s;
 }
 

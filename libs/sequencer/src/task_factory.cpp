@@ -59,6 +59,21 @@ void applyTarget(control::Task& task, const TargetSpec& target, const TaskBuildC
   }
 }
 
+namespace {
+
+/// The pair keys a collision task covers: all, self or obstacles.
+std::vector<char> pairFilter(const std::string& pairs, const PairLayout& layout) {
+  std::vector<char> use(static_cast<std::size_t>(layout.capacity()), 0);
+  for (int k = 0; k < layout.capacity(); ++k) {
+    const bool obstacle = layout.isObstacleKey(static_cast<control::PairKey>(k));
+    use[static_cast<std::size_t>(k)] =
+        pairs == "all" || (pairs == "self" && !obstacle) || (pairs == "obstacles" && obstacle);
+  }
+  return use;
+}
+
+}  // namespace
+
 std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildContext& c) {
   const model::Model& m = c.system->model();
   const config::ControlConfig& cc = controlConfig(c);
@@ -107,6 +122,17 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
     return std::make_unique<control::JointLimitTask>(s.name, m, s.gain.value_or(cc.kappa),
                                                      s.margin.value_or(cc.joint_limit_margin),
                                                      cc.max_acceleration);
+  if (s.type == "collision" && c.hqp) {
+    control::VelocityDamperTask::Settings settings;
+    settings.rows = std::min(cc.damper_rows, cc.max_rows);
+    settings.damping = cc.damper_damping;
+    settings.security = cc.damper_security;
+    const PairLayout& layout = c.system->layout;
+    auto task =
+        std::make_unique<control::VelocityDamperTask>(s.name, m.nv, layout.capacity(), settings);
+    task->setPairFilter(pairFilter(s.pairs, layout));
+    return task;
+  }
   if (s.type == "collision") {
     control::CollisionTask::Settings settings;
     settings.form = s.form;
@@ -122,13 +148,7 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
       }
     }
     auto task = std::make_unique<control::CollisionTask>(s.name, m.nv, layout.capacity(), settings);
-    std::vector<char> use(static_cast<std::size_t>(layout.capacity()), 0);
-    for (int k = 0; k < layout.capacity(); ++k) {
-      const bool obstacle = layout.isObstacleKey(static_cast<control::PairKey>(k));
-      use[static_cast<std::size_t>(k)] = s.pairs == "all" || (s.pairs == "self" && !obstacle) ||
-                                         (s.pairs == "obstacles" && obstacle);
-    }
-    task->setPairFilter(std::move(use));
+    task->setPairFilter(pairFilter(s.pairs, layout));
     return task;
   }
   if (s.type == "distance") {

@@ -185,6 +185,40 @@ TEST_F(ControlAllocations, StepAllocatesNothing) {
   EXPECT_GE(check.allocations(), 1u);
 }
 
+// The hierarchical QP: joint bounds at the top, velocity dampers for the pairs, the same goals.
+TEST_F(ControlAllocations, HqpStepAllocatesNothing) {
+  control::ControllerSettings s = settings();
+  s.solver = control::SolverKind::Hqp;
+  control::Controller c(*model_, s, kPairs);
+  build(c);
+  c.remove("collision");
+  c.remove("limits");  // the top level's bounds replace gradient projection
+  control::VelocityDamperTask::Settings ds;
+  ds.rows = 4;
+  ds.damping = 1e-3;  // slow approaches only: the rows bind and enter the working set
+  c.push(std::make_unique<control::VelocityDamperTask>("dampers", model_->nv, kPairs, ds), 1);
+  for (int k = 0; k < 30; ++k)
+    cycle(c);
+  ASSERT_TRUE(ok_);
+  auto* dampers = dynamic_cast<control::VelocityDamperTask*>(c.find("dampers"));
+  ASSERT_NE(dampers, nullptr);
+  int max_active = 0, iterations = 0, bounds_active = 0;
+  testing::AllocationScope scope;
+  for (int k = 0; k < 200; ++k) {
+    cycle(c);
+    max_active = std::max(max_active, dampers->activePairs());
+    iterations = std::max(iterations, c.solveReport().iterations);
+    bounds_active = std::max(bounds_active, c.solveReport().active);
+  }
+  const std::size_t allocations = scope.allocations();
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_TRUE(ok_);
+  EXPECT_GT(max_active, 4);     // more active pairs than damper rows
+  EXPECT_GT(bounds_active, 0);  // inequalities were active: the working set was exercised
+  std::cout << "hqp: 200 steps: " << allocations << " allocations; up to " << max_active
+            << " active pairs, up to " << iterations << " active-set iterations a cycle\n";
+}
+
 TEST_F(ControlAllocations, PushAndRemoveOfPrebuiltTasksAllocateNothing) {
   control::Controller c(*model_, settings(), kPairs);
   build(c);

@@ -343,6 +343,29 @@ TEST(SimCli, BallObstacleEngagesTheBall) {
   EXPECT_TRUE(engaged);
 }
 
+// The hierarchical QP (issue 9) on the scenarios with contacts: velocity dampers hold the pairs
+// off, the top level's acceleration bounds keep every step within q̈_max·dt.
+TEST(SimCli, HqpRunsTheContactScenariosWithoutCollisionOrJump) {
+  for (const std::string robot : {"humanoid", "jvrc1"}) {
+    for (const std::string name : {"ball_obstacle", "two_contacts"}) {
+      SCOPED_TRACE(robot + " " + name);
+      const Sim s = runSim("--config " + deployment(robot) + " --scenario " + scenario(name) +
+                           " --solver hqp");
+      ASSERT_EQ(s.exit_code, 0) << s.output;
+      EXPECT_EQ(s.summary["solver"]["name"], "hqp");
+      EXPECT_EQ(s.summary["collisions"].get<int>(), 0);
+      EXPECT_EQ(s.summary["limited_steps"].get<int>(), 0);
+      EXPECT_EQ(s.summary["solver"]["cap_reached"].get<int>(), 0);
+      EXPECT_LE(s.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
+      EXPECT_GT(s.summary["solver"]["active_constraints"]["max"].get<double>(), 0);
+    }
+  }
+  const auto bad = testing::runCommand(
+      testing::cliPath() + " sim --quiet --config " + deployment("jvrc1") + " --solver qp", true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--solver"), std::string::npos) << bad.output;
+}
+
 TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
   for (const std::string robot : {"humanoid", "jvrc1"}) {
     if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;

@@ -106,6 +106,15 @@ struct ControlConfig {
   double velocity_limit_scale = 1.0;  ///< of the URDF's velocity limits
   double joint_limit_margin = 0.05;   ///< activation thresholds, as a fraction of the range
   std::string transition = "task";    ///< task (eq. 7) | joint (joint-space blend) | plain
+  /// projection (eq. 4-5) | hqp (hierarchical QP with inequalities: velocity dampers for the
+  /// collision tasks, joint limits as bounds of a top level).
+  std::string solver = "projection";
+  int hqp_max_iterations = 50;       ///< active-set iterations per level
+  bool acceleration_bounds = true;   ///< hqp: |q̇ − q̇(τ⁻)| ≤ q̈_max·dt at the top level
+  double position_bound_gain = 10.0;  ///< hqp: q̇ toward a joint limit ≤ this × its distance (1/s)
+  double damper_damping = 0.5;   ///< hqp: ξ of the velocity dampers (m/s)
+  double damper_security = 0.002;  ///< hqp: δ_s of the velocity dampers (m)
+  int damper_rows = 16;            ///< hqp: rows of a collision task's dampers
 };
 
 /// The highest DDS domain id: with the RTPS standard port mapping (7400 + 250 * domain + ...)

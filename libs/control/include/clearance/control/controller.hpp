@@ -31,6 +31,7 @@
 namespace clearance::control {
 
 enum class Transition { Task, Joint, Plain };
+enum class SolverKind { Projection, Hqp };
 enum class SafetyState { Running, Stopping, Holding };
 const char* safetyStateName(SafetyState state);
 
@@ -52,6 +53,15 @@ struct ControllerSettings {
   double trust_radius = std::numeric_limits<double>::infinity();
   /// The step damping of the same levels (LevelStack::Level::goal_damping); 0: none.
   double goal_damping = 0.0;
+  /// projection: eq. 4-5 (ProjectionSolver); hqp: the hierarchical QP with inequalities
+  /// (HqpSolver), under a top level of joint bounds that the controller adds itself: position
+  /// limits (q̇ toward a limit at most position_bound_gain times the distance to it), velocity
+  /// limits (scaled by velocity_limit_scale) and, with acceleration_bounds, |q̇ − q̇(τ⁻)| ≤
+  /// q̈_max·dt on every velocity (floating base included). Uniform scaling is then not used.
+  SolverKind solver = SolverKind::Projection;
+  int hqp_max_iterations = 50;
+  bool acceleration_bounds = true;
+  double position_bound_gain = 10.0;  ///< 1/s
 };
 
 /// One robot state as the controller reads it.
@@ -79,6 +89,7 @@ struct StepReport {
   double plain_jump = 0.0;          ///< what eq. 4 alone would have jumped
   double priority_violation = 0.0;  ///< largest ‖J_i · joint-space blend term‖ over the levels
   bool saturated = false;           ///< q̇ was scaled to the velocity limits
+  bool acceleration_bound = false;  ///< hqp: an acceleration bound held q̇'s step this cycle
   double scale = 1.0;
   Fault fault = Fault::None;
   SafetyState safety = SafetyState::Running;
@@ -119,6 +130,9 @@ class Controller {
   double stopRamp() const { return stop_ramp_; }  ///< effective, lengthened when needed
   long long saturations() const { return saturations_; }
   long long limitedSteps() const { return limited_steps_; }  ///< always 0: nothing clips q̇'s steps
+  /// hqp: steps at which an acceleration bound of the top level was reached (a constraint of the
+  /// optimisation, not a clip of its output: the levels below it were solved knowing it).
+  long long accelerationBoundSteps() const { return acceleration_bound_steps_; }
   const model::Model& model() const { return model_; }
   const model::Data& kinematics() const { return kinematics_; }
   const SolveReport& solveReport() const { return solve_report_; }
@@ -164,6 +178,17 @@ class Controller {
   Eigen::VectorXd blend_term_;
   /// Removes from `v` its component along the constraint rows of this cycle's stack.
   void removeConstraintComponent(Eigen::VectorXd& v) noexcept;
+
+  // hqp: the top level of joint bounds, on q̇ − `carried` (the part of q̇ added after the solve).
+  void setJointBounds(const Eigen::VectorXd& carried) noexcept;
+  bool joint_bounds_ = false;
+  struct VelocityBound {
+    int v = -1, q = -1;
+    double lower = 0, upper = 0, velocity = 0;  ///< position limits, velocity limit (inf: none)
+  };
+  std::vector<VelocityBound> velocity_bounds_;
+  Eigen::VectorXd bound_lo_, bound_hi_;
+  long long acceleration_bound_steps_ = 0;
 
   // History for the first-order correction of older proximity frames.
   std::vector<std::uint64_t> history_seq_;

@@ -20,11 +20,11 @@
 // when its multiplier (−v at a lower bound) has the wrong sign; a hard row of a level above
 // enters when the step would cross its bound, leaves on a negative multiplier.
 //
-// Warm start: the level's inequality rows that were at a bound at the end of the previous cycle
-// start there again (any row can start at a bound: its slack absorbs the difference), so a
-// steady stack needs one iteration per level. Cap: `max_iterations` per level; a level that
-// reaches it keeps its last iterate, which is feasible for every level above (the price is the
-// level's own optimality), and the solve reports cap_reached.
+// Warm start: the search starts from the previous solve's q̇, and the level's inequality rows that
+// were at a bound at the end of the previous cycle start there again (any row can start at a bound:
+// its slack absorbs the difference), so a steady stack needs one iteration per level. Cap:
+// `max_iterations` per level; a level that reaches it keeps its last iterate, which is feasible for
+// every level above (the price is the level's own optimality), and the solve reports cap_reached.
 //
 // Allocates nothing in solve() and throws nothing; every buffer is sized at construction for
 // max_levels x max_rows x nv.
@@ -78,7 +78,7 @@ class HqpSolver final : public StackSolver {
 
   HqpSettings settings_;
   int nv_, max_rows_;
-  Eigen::VectorXd x_, p_, start_, grad_;
+  Eigen::VectorXd x_, p_, start_, last_, grad_;  ///< last_: the previous solve's q̇ (the start)
 
   // Hard constraints (rows of solved levels), in x-space.
   Eigen::MatrixXd hard_;  ///< max_levels·max_rows x nv
@@ -88,8 +88,8 @@ class HqpSolver final : public StackSolver {
   int hard_count_ = 0;
 
   // The working set's orthonormal basis.
-  Eigen::MatrixXd Q_;  ///< nv x nv, first `basis_` rows used
-  Eigen::MatrixXd L_;  ///< nv x nv lower triangular: working row k = Σ_j L(k, j) Q_j
+  Eigen::MatrixXd Q_;          ///< nv x nv, first `basis_` rows used
+  Eigen::MatrixXd L_;          ///< nv x nv lower triangular: working row k = Σ_j L(k, j) Q_j
   std::vector<int> basis_of_;  ///< hard row of each basis row
   Eigen::VectorXd coeff_, lambda_;
   int basis_ = 0;
@@ -97,7 +97,7 @@ class HqpSolver final : public StackSolver {
   // The level's objective rows (equalities and inequality rows at a bound) and targets.
   Eigen::MatrixXd rows_;  ///< max_rows x nv
   Eigen::VectorXd target_, residual_;
-  Eigen::MatrixXd A_, T_;  ///< max_rows x nv: rows_ projected; rows_ Qᵀ
+  Eigen::MatrixXd A_, T_;    ///< max_rows x nv: rows_ projected; rows_ Qᵀ
   std::vector<int> row_of_;  ///< level row of each objective row
   Eigen::VectorXd y_;
   std::vector<Eigen::MatrixXd> gram_;  ///< by size m

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "clearance/control/constraint_rows.hpp"
 #include "clearance/control/proximity_input.hpp"
@@ -67,6 +68,12 @@ class Task {
   virtual bool isConstraint() const { return false; }
   /// The norm reported for the task (|e|, or what the task deems meaningful).
   virtual double errorNorm() const { return error_.norm(); }
+  /// Inequality rows, for the hierarchical QP (HqpSolver): where inequality()[k], row k asks
+  /// lower()[k] ≤ J_k q̇ ≤ upper()[k] instead of J_k q̇ = reference()[k]. Empty for equality
+  /// tasks. The projection solver reads reference() for every row.
+  const std::vector<unsigned char>& inequality() const { return inequality_; }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
 
   double gain() const { return gain_; }
   void setGain(double gain) { gain_ = gain; }
@@ -77,6 +84,10 @@ class Task {
   Eigen::VectorXd error_;
   Eigen::MatrixXd jacobian_;
   Eigen::VectorXd reference_;
+  std::vector<unsigned char> inequality_;
+  Eigen::VectorXd lower_, upper_;
+  /// Makes every row an inequality (bounds ±∞ until update() sets them).
+  void makeInequalities();
 };
 
 }  // namespace clearance::control

@@ -197,6 +197,43 @@ class CollisionTask final : public Task {
   double cost_ = 0.0;
 };
 
+/// Velocity dampers (Kanoun/Faverjon-Tournassoud, as mc_rtc's collision constraints): for each
+/// pair closer than its activation (influence) distance δ_i, the inequality row
+///     ∇δ · q̇ ≥ −ξ (δ − δ_s) / (δ_i − δ_s),
+/// with δ_s the security distance and ξ the damping (m/s). For the hierarchical QP only
+/// (`control.solver: hqp`). Continuity at activation: a pair enters at δ = δ_i with the bound −ξ,
+/// slack while it approaches slower than ξ, and the bound tightens continuously to 0 at δ_s (and
+/// asks the pair to separate below it). The closest active pairs get the rows (closest first);
+/// active pairs beyond the capacity are counted as overflow.
+class VelocityDamperTask final : public Task {
+ public:
+  struct Settings {
+    int rows = 16;
+    double damping = 0.5;     ///< ξ (m/s): the approach speed allowed at δ_i
+    double security = 0.002;  ///< δ_s (m)
+  };
+  VelocityDamperTask(std::string name, int nv, int pair_capacity, Settings settings);
+  const char* type() const override { return "dampers"; }
+  bool isConstraint() const override { return true; }
+  bool keepsOwnContinuity() const override { return true; }
+  void update(const TaskContext& context) noexcept override;
+  /// The smallest distance minus activation over the active pairs (0 when none).
+  double errorNorm() const override { return active_ > 0 ? -closest_margin_ : 0.0; }
+  int activePairs() const { return active_; }
+  int overflow() const { return overflow_; }
+  long long overflowTotal() const { return overflow_total_; }
+  void setPairFilter(std::vector<char> use) { filter_ = std::move(use); }
+
+ private:
+  Settings settings_;
+  int nv_;
+  std::vector<char> filter_;
+  std::vector<int> candidates_;
+  int active_ = 0, overflow_ = 0;
+  long long overflow_total_ = 0;
+  double closest_margin_ = 0.0;
+};
+
 /// Distance control between two bodies (eq. 19): V = (δ − α0)², no threshold test, as its
 /// normalised row (see the .cpp); the pair is computed exactly every cycle (never culled).
 class DistanceTask final : public Task {

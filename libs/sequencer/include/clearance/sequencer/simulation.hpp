@@ -22,6 +22,7 @@ struct SimOptions {
   int proximity_lag = 0;      ///< frames N steps old, as in the distributed run
   std::string transition;     ///< empty: the deployment's; "plain" for the comparison run
   std::string volumes;        ///< empty: the deployment's; stpbv | hull
+  std::string solver;         ///< empty: the deployment's; projection | hqp
   std::vector<std::pair<std::string, double>> events;  ///< NAME@T
   std::ostream* progress = nullptr;
 };
@@ -79,6 +80,13 @@ struct SimResult {
   double support_foot_error = 0.0;          ///< worst support-foot tracking error (m)
   double swing_foot_error = 0.0;            ///< worst swing-foot tracking error (m)
   bool nan_seen = false;
+  /// The solver that ran and, for hqp, its active-set figures per control cycle.
+  struct SolverStats {
+    std::string name;
+    double iterations_median = 0, iterations_max = 0, active_median = 0, active_max = 0;
+    long long cap_reached = 0;               ///< cycles in which a level hit its iteration cap
+    long long acceleration_bound_steps = 0;  ///< cycles held by an acceleration bound
+  } solver;
 };
 
 /// Runs a scenario. Throws config::ConfigError (bad deployment, scenario or option: exit 2).

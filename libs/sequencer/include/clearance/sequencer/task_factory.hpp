@@ -14,6 +14,8 @@ struct TaskBuildContext {
   const model::Data* kinematics = nullptr;  ///< forward kinematics at q
   const Eigen::VectorXd* q = nullptr;
   Eigen::VectorXd reference;  ///< the deployment's reference posture
+  /// The hierarchical QP runs the stack: collision tasks become velocity dampers.
+  bool hqp = false;
 };
 
 std::unique_ptr<control::Task> buildTask(const TaskSpec& spec, const TaskBuildContext& context);
