@@ -30,27 +30,37 @@ HqpSolver::HqpSolver(int max_levels, int max_rows, int nv, HqpSettings settings)
       hard_hi_(Eigen::VectorXd::Zero(max_levels * max_rows)),
       hard_state_(static_cast<std::size_t>(max_levels * max_rows), kFree),
       hard_from_inequality_(static_cast<std::size_t>(max_levels * max_rows), 0),
-      Q_(Eigen::MatrixXd::Zero(nv, nv)),
+      hard_level_(static_cast<std::size_t>(max_levels * max_rows), 0),
+      hard_row_(static_cast<std::size_t>(max_levels * max_rows), 0),
+      U_(Eigen::MatrixXd::Zero(nv, nv)),
       L_(Eigen::MatrixXd::Zero(nv, nv)),
       basis_of_(static_cast<std::size_t>(nv), -1),
       coeff_(Eigen::VectorXd::Zero(nv)),
+      pass_(Eigen::VectorXd::Zero(nv)),
       lambda_(Eigen::VectorXd::Zero(nv)),
+      work_(static_cast<std::size_t>(max_levels * max_rows), -1),
       rows_(Eigen::MatrixXd::Zero(max_rows, nv)),
       target_(Eigen::VectorXd::Zero(max_rows)),
       residual_(Eigen::VectorXd::Zero(max_rows)),
       A_(Eigen::MatrixXd::Zero(max_rows, nv)),
       T_(Eigen::MatrixXd::Zero(max_rows, nv)),
       row_of_(static_cast<std::size_t>(max_rows), -1),
-      y_(Eigen::VectorXd::Zero(max_rows)),
+      Z_(Eigen::MatrixXd::Zero(nv, nv)),
+      H_(Eigen::MatrixXd::Zero(nv, nv)),
+      tau_(Eigen::VectorXd::Zero(nv)),
+      householder_(Eigen::VectorXd::Zero(nv)),
+      zk_(Eigen::VectorXd::Zero(nv)),
+      y_(Eigen::VectorXd::Zero(std::max(max_rows, nv))),
       level_state_(static_cast<std::size_t>(max_rows), kFree),
       slack_(Eigen::VectorXd::Zero(max_rows)),
       warm_(static_cast<std::size_t>(max_levels),
             std::vector<unsigned char>(static_cast<std::size_t>(max_rows), kFree)),
       warm_rows_(static_cast<std::size_t>(max_levels), -1),
       P_(Eigen::MatrixXd::Identity(nv, nv)) {
-  gram_.resize(static_cast<std::size_t>(max_rows) + 1);
-  eigen_.reserve(static_cast<std::size_t>(max_rows) + 1);
-  for (int m = 0; m <= max_rows; ++m) {
+  const int sizes = std::max(max_rows, nv);
+  gram_.resize(static_cast<std::size_t>(sizes) + 1);
+  eigen_.reserve(static_cast<std::size_t>(sizes) + 1);
+  for (int m = 0; m <= sizes; ++m) {
     gram_[static_cast<std::size_t>(m)] = Eigen::MatrixXd::Zero(m, m);
     eigen_.emplace_back(m);
   }
@@ -63,6 +73,8 @@ void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
   // took 70 iterations a cycle from q̇ = 0, with the acceleration box of the joint bounds).
   x_ = last_;
   hard_count_ = 0;
+  work_count_ = 0;
+  basis_ = 0;
   report.iterations = 0;
   report.active = 0;
   report.cap_reached = false;
@@ -93,6 +105,18 @@ void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
   }
   qdot = x_;
   last_ = x_;
+  // The next cycle starts each inequality row where the whole solve left it: at a bound only
+  // when it is in the final working set (the states at the end of its own level would keep a
+  // row there that a level below released, and every cycle would release it again).
+  for (int i = 0; i < stack.count; ++i)
+    std::fill(warm_[static_cast<std::size_t>(i)].begin(), warm_[static_cast<std::size_t>(i)].end(),
+              static_cast<unsigned char>(kFree));
+  for (int h = 0; h < hard_count_; ++h) {
+    const auto hs = static_cast<std::size_t>(h);
+    if (hard_from_inequality_[hs] && (hard_state_[hs] == kLower || hard_state_[hs] == kUpper))
+      warm_[static_cast<std::size_t>(hard_level_[hs])][static_cast<std::size_t>(hard_row_[hs])] =
+          hard_state_[hs];
+  }
 }
 
 int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
@@ -120,7 +144,6 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
   }
 
   for (int iteration = 0; iteration < settings_.max_iterations; ++iteration) {
-    buildBasis();
     // The equality-constrained step on this working set.
     int n = 0;
     for (int k = 0; k < m; ++k) {
@@ -134,11 +157,11 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
       ++n;
     }
     if (!level) {
-      // The least-norm point of the lexicographic optimum: p = −(I − QᵀQ) x.
+      // The least-norm point of the lexicographic optimum: p = −(I − U Uᵀ) x.
       p_ = -x_;
       if (basis_ > 0) {
-        coeff_.head(basis_).noalias() = Q_.topRows(basis_) * x_;
-        p_.noalias() += Q_.topRows(basis_).transpose() * coeff_.head(basis_);
+        coeff_.head(basis_).noalias() = U_.leftCols(basis_).transpose() * x_;
+        p_.noalias() += U_.leftCols(basis_) * coeff_.head(basis_);
       }
     } else if (n == 0) {
       p_.setZero();
@@ -194,6 +217,7 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
     }
     if (block_hard >= 0) {
       hard_state_[static_cast<std::size_t>(block_hard)] = block_state;
+      addWorking(block_hard);
       continue;
     }
     if (block_row >= 0) {
@@ -237,6 +261,7 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
     }
     if (drop_hard >= 0) {
       hard_state_[static_cast<std::size_t>(drop_hard)] = kFree;
+      removeWorking(drop_hard);
     } else if (drop_row >= 0) {
       level_state_[static_cast<std::size_t>(drop_row)] = kFree;
     } else {
@@ -247,36 +272,61 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
   return settings_.max_iterations;
 }
 
-void HqpSolver::buildBasis() noexcept {
-  basis_ = 0;
-  for (int h = 0; h < hard_count_ && basis_ < nv_; ++h) {
-    if (hard_state_[static_cast<std::size_t>(h)] == kFree) continue;
-    auto w = Q_.row(basis_);
-    w = hard_.row(h);
-    const double norm = w.norm();
-    auto c = coeff_.head(basis_);
-    c.setZero();
-    for (int pass = 0; pass < 2; ++pass) {  // twice is enough (Giraud et al. 2005)
-      for (int j = 0; j < basis_; ++j) {
-        const double cj = Q_.row(j).dot(w);
-        w -= cj * Q_.row(j);
-        c[j] += cj;
-      }
+void HqpSolver::appendToBasis(int h) noexcept {
+  // Classical Gram-Schmidt, twice (enough for orthogonality to rounding: Giraud et al. 2005),
+  // on contiguous columns.
+  if (basis_ >= nv_) return;
+  auto w = U_.col(basis_);
+  w = hard_.row(h).transpose();
+  const double norm = w.norm();
+  if (!(norm > 0)) return;
+  auto c = coeff_.head(basis_);
+  c.setZero();
+  if (basis_ > 0) {
+    auto step = pass_.head(basis_);
+    for (int pass = 0; pass < 2; ++pass) {
+      step.noalias() = U_.leftCols(basis_).transpose() * w;
+      w.noalias() -= U_.leftCols(basis_) * step;
+      c += step;
     }
-    const double rest = w.norm();
-    if (!(rest > kDependent * norm)) continue;
-    w /= rest;
-    L_.row(basis_).head(basis_) = c.transpose();
-    L_(basis_, basis_) = rest;
-    basis_of_[static_cast<std::size_t>(basis_)] = h;
-    ++basis_;
   }
+  const double rest = w.norm();
+  if (!(rest > kDependent * norm)) return;
+  w /= rest;
+  L_.row(basis_).head(basis_) = c.transpose();
+  L_(basis_, basis_) = rest;
+  basis_of_[static_cast<std::size_t>(basis_)] = h;
+  ++basis_;
+}
+
+void HqpSolver::addWorking(int h) noexcept {
+  work_[static_cast<std::size_t>(work_count_++)] = h;
+  appendToBasis(h);
+}
+
+void HqpSolver::removeWorking(int h) noexcept {
+  int i = 0;
+  while (i < work_count_ && work_[static_cast<std::size_t>(i)] != h)
+    ++i;
+  if (i == work_count_) return;
+  for (int j = i + 1; j < work_count_; ++j)
+    work_[static_cast<std::size_t>(j - 1)] = work_[static_cast<std::size_t>(j)];
+  --work_count_;
+  // A dependent row left no direction: the basis stands. Otherwise the basis up to h's
+  // direction stands (every row before h is spanned by it) and the rows after h are taken again.
+  int b = 0;
+  while (b < basis_ && basis_of_[static_cast<std::size_t>(b)] != h)
+    ++b;
+  if (b == basis_) return;
+  basis_ = b;
+  for (int j = i; j < work_count_; ++j)
+    appendToBasis(work_[static_cast<std::size_t>(j)]);
 }
 
 void HqpSolver::multipliers() noexcept {
-  // grad = Σ_b λ_b a_b with a_b = Σ_j L(b, j) Q_j: Lᵀ λ = Q grad, an upper-triangular solve.
+  // grad = Σ_b λ_b a_b with a_b = Σ_j L(b, j) u_j: Lᵀ λ = Uᵀ grad, an upper-triangular solve.
   auto c = coeff_.head(basis_);
-  c.noalias() = Q_.topRows(basis_) * grad_;
+  c.noalias() = U_.leftCols(basis_).transpose() * grad_;
   for (int b = basis_ - 1; b >= 0; --b) {
     double s = c[b];
     for (int k = b + 1; k < basis_; ++k)
@@ -287,14 +337,18 @@ void HqpSolver::multipliers() noexcept {
 
 void HqpSolver::leastSquaresStep(int m, const LevelStack::Level* level, int level_index,
                                  SolveReport& report) noexcept {
-  // A = rows (I − QᵀQ); p = A⁺ (target − rows x), through the m x m Gram A Aᵀ = U Σ² Uᵀ with
+  if (nv_ - basis_ < m) {
+    leastSquaresStepInBasis(m, nv_ - basis_, level, level_index, report);
+    return;
+  }
+  // A = rows (I − U Uᵀ); p = A⁺ (target − rows x), through the m x m Gram A Aᵀ = U Σ² Uᵀ with
   // the projection solver's variable damping below the threshold and the level's step damping.
   auto A = A_.topRows(m);
   A = rows_.topRows(m);
   if (basis_ > 0) {
     auto T = T_.topLeftCorner(m, basis_);
-    T.noalias() = rows_.topRows(m) * Q_.topRows(basis_).transpose();
-    A.noalias() -= T * Q_.topRows(basis_);
+    T.noalias() = rows_.topRows(m) * U_.leftCols(basis_);
+    A.noalias() -= T * U_.leftCols(basis_).transpose();
   }
   auto res = residual_.head(m);
   res = target_.head(m);
@@ -336,16 +390,90 @@ void HqpSolver::leastSquaresStep(int m, const LevelStack::Level* level, int leve
   p_.noalias() = A.transpose() * u;
 }
 
+void HqpSolver::leastSquaresStepInBasis(int m, int k, const LevelStack::Level* level,
+                                        int level_index, SolveReport& report) noexcept {
+  // The null space left by the working set has k < m dimensions (JVRC-1's posture: 34 rows in
+  // about 15): p = Z (M Z)⁺ res with Z an orthonormal basis of it, from the k x k Gram
+  // (M Z)ᵀ(M Z) = V Σ² Vᵀ, whose nonzero σ are those of the m x m route, damped the same way.
+  const int r = basis_;
+  if (k == 0) {  // the working set fixes q̇: no step
+    p_.setZero();
+    return;
+  }
+  auto res = residual_.head(m);
+  res = target_.head(m);
+  res.noalias() -= rows_.topRows(m) * x_;
+  auto Z = Z_.leftCols(k);
+  if (r == 0) {
+    Z.setIdentity();
+  } else {
+    // Householder QR of U (nv x r): Z = the last k columns of its orthogonal factor.
+    auto H = H_.leftCols(r);
+    H = U_.leftCols(r);
+    for (int j = 0; j < r; ++j) {
+      double beta = 0.0;
+      H.col(j).tail(nv_ - j).makeHouseholderInPlace(tau_[j], beta);
+      H(j, j) = beta;
+      if (j + 1 < r)
+        H.bottomRightCorner(nv_ - j, r - j - 1)
+            .applyHouseholderOnTheLeft(H.col(j).tail(nv_ - j - 1), tau_[j], householder_.data());
+    }
+    Z.setZero();
+    Z.bottomRows(k).setIdentity();
+    for (int j = r - 1; j >= 0; --j)
+      Z.bottomRows(nv_ - j).applyHouseholderOnTheLeft(H.col(j).tail(nv_ - j - 1), tau_[j],
+                                                      householder_.data());
+  }
+  auto B = A_.topLeftCorner(m, k);
+  B.noalias() = rows_.topRows(m) * Z;
+  Eigen::MatrixXd& G = gram_[static_cast<std::size_t>(k)];
+  G.noalias() = B.transpose() * B;
+  Eigensystem& eig = eigen_[static_cast<std::size_t>(k)];
+  eig.compute(G);
+  auto z = zk_.head(k);
+  z.noalias() = B.transpose() * res;
+  auto y = y_.head(k);
+  y.noalias() = eig.vectors.transpose() * z;
+  const DampingSettings& d = settings_.damping;
+  const double t = d.threshold, g = level->goal_damping;
+  const double largest = std::max(eig.values[k - 1], 0.0);
+  const double zero = d.rank_tolerance * d.rank_tolerance * std::max(largest, 1.0);
+  const auto index = static_cast<std::size_t>(level_index);
+  double min_sigma = 0.0;
+  int rank = 0;
+  bool damped = false;
+  for (int c = 0; c < k; ++c) {
+    const double s2 = std::max(eig.values[c], 0.0);
+    if (s2 <= zero) {
+      y[c] = 0.0;
+      continue;
+    }
+    const double sigma = std::sqrt(s2);
+    ++rank;
+    if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
+    double eps2 = 0.0;
+    if (sigma < t) eps2 = d.damping * d.damping * (1.0 - s2 / (t * t));
+    if (sigma < g) eps2 = std::max(eps2, g * g * (1.0 - s2 / (g * g)));
+    damped = damped || eps2 > 0.0;
+    y[c] /= s2 + eps2;  // y = Vᵀ Bᵀ res: σ times the m-route's Uᵀ res, so 1/(σ² + ε²) gives σ f
+  }
+  report.min_singular[index] = min_sigma;
+  report.rank[index] = rank;
+  report.damped[index] = report.damped[index] || damped;
+  z.noalias() = eig.vectors * y;
+  p_.noalias() = Z * z;
+}
+
 void HqpSolver::fixLevel(const LevelStack::Level& level, int level_index) noexcept {
   const double tol = settings_.feasibility_tolerance;
-  auto& warm = warm_[static_cast<std::size_t>(level_index)];
   warm_rows_[static_cast<std::size_t>(level_index)] = level.rows;
   for (int k = 0; k < level.rows; ++k) {
     const auto ks = static_cast<std::size_t>(k);
-    warm[ks] = level.inequality[ks] ? level_state_[ks] : static_cast<unsigned char>(kFree);
     if (!(level.J.row(k).squaredNorm() > 0)) continue;  // a row of zeros constrains nothing
     const int h = hard_count_++;
     const auto hs = static_cast<std::size_t>(h);
+    hard_level_[hs] = level_index;
+    hard_row_[hs] = k;
     hard_.row(h) = level.J.row(k);
     hard_from_inequality_[hs] = level.inequality[ks];
     const double s = hard_.row(h).dot(x_);
@@ -358,12 +486,13 @@ void HqpSolver::fixLevel(const LevelStack::Level& level, int level_index) noexce
       hard_hi_[h] = level.upper[k];
       hard_state_[hs] = level_state_[ks];
     }
+    if (hard_state_[hs] != kFree) addWorking(h);
   }
 }
 
 const Eigen::MatrixXd& HqpSolver::nullSpaceProjector() const {
   P_.setIdentity();
-  if (basis_ > 0) P_.noalias() -= Q_.topRows(basis_).transpose() * Q_.topRows(basis_);
+  if (basis_ > 0) P_.noalias() -= U_.leftCols(basis_) * U_.leftCols(basis_).transpose();
   return P_;
 }
 

@@ -64,13 +64,20 @@ class HqpSolver final : public StackSolver {
 
   /// One level's active-set loop. `level` null: the final least-norm level. Returns iterations.
   int solveLevel(const LevelStack::Level* level, int level_index, SolveReport& report) noexcept;
-  /// Orthonormal rows Q_ spanning the working set's rows (hard rows not free), by modified
-  /// Gram-Schmidt; dependent rows are skipped. Fills L_ (rows = L Q) and basis_of_.
-  void buildBasis() noexcept;
+  /// The working set (hard rows not free), in the order rows entered it, and an orthonormal
+  /// basis of its rows kept up to date as rows enter (one Gram-Schmidt step) and leave (the rows
+  /// after the leaving one are taken again). Dependent rows add no direction.
+  void addWorking(int h) noexcept;
+  void removeWorking(int h) noexcept;
+  void appendToBasis(int h) noexcept;
   /// y = A⁺ res (damped) for A = rows_ (m x nv) projected onto the working set's null space:
   /// the step of the equality-constrained problem. Fills min σ and rank.
   void leastSquaresStep(int m, const LevelStack::Level* level, int level_index,
                         SolveReport& report) noexcept;
+  /// The same step through an orthonormal basis Z of the working set's null space, when its
+  /// k dimensions are fewer than the m objective rows (the k x k Gram replaces the m x m one).
+  void leastSquaresStepInBasis(int m, int k, const LevelStack::Level* level, int level_index,
+                               SolveReport& report) noexcept;
   /// Lagrange multipliers of the working set's independent rows for the gradient `grad_`.
   void multipliers() noexcept;
   /// Appends level rows to the hard constraints once the level is solved.
@@ -85,20 +92,25 @@ class HqpSolver final : public StackSolver {
   Eigen::VectorXd hard_lo_, hard_hi_;
   std::vector<unsigned char> hard_state_;
   std::vector<unsigned char> hard_from_inequality_;
+  std::vector<int> hard_level_, hard_row_;  ///< the level and row each hard row came from
   int hard_count_ = 0;
 
-  // The working set's orthonormal basis.
-  Eigen::MatrixXd Q_;          ///< nv x nv, first `basis_` rows used
-  Eigen::MatrixXd L_;          ///< nv x nv lower triangular: working row k = Σ_j L(k, j) Q_j
-  std::vector<int> basis_of_;  ///< hard row of each basis row
-  Eigen::VectorXd coeff_, lambda_;
+  // The working set and its orthonormal basis.
+  Eigen::MatrixXd U_;  ///< nv x nv, first `basis_` columns used
+  Eigen::MatrixXd L_;  ///< nv x nv lower triangular: basis row b's hard row = Σ_j L(b, j) u_j
+  std::vector<int> basis_of_;  ///< hard row of each basis column
+  Eigen::VectorXd coeff_, pass_, lambda_;
   int basis_ = 0;
+  std::vector<int> work_;  ///< hard rows in the working set, in order of entry
+  int work_count_ = 0;
 
   // The level's objective rows (equalities and inequality rows at a bound) and targets.
   Eigen::MatrixXd rows_;  ///< max_rows x nv
   Eigen::VectorXd target_, residual_;
-  Eigen::MatrixXd A_, T_;    ///< max_rows x nv: rows_ projected; rows_ Qᵀ
+  Eigen::MatrixXd A_, T_;    ///< max_rows x nv: rows_ projected; rows_ U
   std::vector<int> row_of_;  ///< level row of each objective row
+  Eigen::MatrixXd Z_, H_;    ///< nv x nv: null-space basis (first k columns); Householder QR
+  Eigen::VectorXd tau_, householder_, zk_;
   Eigen::VectorXd y_;
   std::vector<Eigen::MatrixXd> gram_;  ///< by size m
   std::vector<Eigensystem> eigen_;     ///< by size m
