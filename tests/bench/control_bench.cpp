@@ -68,35 +68,53 @@ int main() {
   Eigen::VectorXd q = system.setup.referenceConfiguration();
   model::forwardKinematics(m, kin, q);
 
-  const auto frame = [&](const char* name, const char* role, control::AxisMask axes, int level) {
-    auto task = std::make_unique<control::FrameTask>(name, m, system.resolveFrame(role), axes, 2.0);
-    task->setTarget(kin.link_position[static_cast<std::size_t>(system.resolveFrame(role))],
-                    kin.link_rotation[static_cast<std::size_t>(system.resolveFrame(role))]);
-    controller.push(std::move(task), level);
+  // The 6 levels: feet, CoM, collision avoidance (N_c = 5 rows of eq. 18, or velocity dampers
+  // for every pair closer than its activation with hqp), gaze, gripper, posture.
+  const auto build = [&](control::Controller& c, bool hqp) {
+    const auto frame = [&](const char* name, const char* role, control::AxisMask axes, int level) {
+      auto task =
+          std::make_unique<control::FrameTask>(name, m, system.resolveFrame(role), axes, 2.0);
+      task->setTarget(kin.link_position[static_cast<std::size_t>(system.resolveFrame(role))],
+                      kin.link_rotation[static_cast<std::size_t>(system.resolveFrame(role))]);
+      c.push(std::move(task), level);
+    };
+    frame("left_foot", "left_foot", control::kAllAxes, 0);
+    frame("right_foot", "right_foot", control::kAllAxes, 0);
+    auto com = std::make_unique<control::CenterOfMassTask>(
+        "com", m, std::array<bool, 3>{true, true, false}, 2.0);
+    com->setTarget(model::centerOfMass(m, kin));
+    c.push(std::move(com), 1);
+    if (hqp) {
+      control::VelocityDamperTask::Settings ds;
+      ds.rows = deployment.control.damper_rows;
+      ds.damping = deployment.control.damper_damping;
+      ds.security = deployment.control.damper_security;
+      c.push(std::make_unique<control::VelocityDamperTask>("collision", m.nv,
+                                                           system.layout.capacity(), ds),
+             2);
+    } else {
+      control::CollisionTask::Settings cs;
+      cs.rows = 5;
+      c.push(
+          std::make_unique<control::CollisionTask>("collision", m.nv, system.layout.capacity(), cs),
+          2);
+    }
+    auto gaze = std::make_unique<control::GazeTask>("gaze", m, system.resolveFrame("head"),
+                                                    Eigen::Vector3d::UnitX(), 2.0);
+    gaze->setTarget(kin.link_position[static_cast<std::size_t>(system.resolveFrame("head"))] +
+                    Eigen::Vector3d(1.0, -0.3, -0.4));
+    c.push(std::move(gaze), 3);
+    const int gripper = system.resolveFrame("right_gripper");
+    auto reach =
+        std::make_unique<control::FrameTask>("gripper", m, gripper, control::kAllAxes, 1.0);
+    reach->setTarget(
+        kin.link_position[static_cast<std::size_t>(gripper)] + Eigen::Vector3d(0.25, 0.1, 0.25),
+        kin.link_rotation[static_cast<std::size_t>(gripper)]);
+    c.push(std::move(reach), 4);
+    c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, q), 5);
   };
-  frame("left_foot", "left_foot", control::kAllAxes, 0);
-  frame("right_foot", "right_foot", control::kAllAxes, 0);
-  auto com = std::make_unique<control::CenterOfMassTask>(
-      "com", m, std::array<bool, 3>{true, true, false}, 2.0);
-  com->setTarget(model::centerOfMass(m, kin));
-  controller.push(std::move(com), 1);
-  control::CollisionTask::Settings cs;
-  cs.rows = 5;
-  controller.push(
-      std::make_unique<control::CollisionTask>("collision", m.nv, system.layout.capacity(), cs), 2);
-  auto gaze = std::make_unique<control::GazeTask>("gaze", m, system.resolveFrame("head"),
-                                                  Eigen::Vector3d::UnitX(), 2.0);
-  gaze->setTarget(kin.link_position[static_cast<std::size_t>(system.resolveFrame("head"))] +
-                  Eigen::Vector3d(1.0, -0.3, -0.4));
-  controller.push(std::move(gaze), 3);
-  const int gripper = system.resolveFrame("right_gripper");
-  auto reach = std::make_unique<control::FrameTask>("gripper", m, gripper, control::kAllAxes, 1.0);
-  reach->setTarget(
-      kin.link_position[static_cast<std::size_t>(gripper)] + Eigen::Vector3d(0.25, 0.1, 0.25),
-      kin.link_rotation[static_cast<std::size_t>(gripper)]);
-  controller.push(std::move(reach), 4);
-  controller.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, q),
-                  5);
+  build(controller, false);
+  const Eigen::VectorXd q_start = q;
 
   proximity::ProximityData data(*system.setup.proximity);
   sequencer::SampleBuffer buffer(system.layout);
@@ -184,5 +202,40 @@ int main() {
   std::printf("  targets: median <= 50 us %s, p99 <= 150 us %s, >= 3x naive %s\n",
               med <= 50 ? "met" : "NOT met", p99 <= 150 ? "met" : "NOT met",
               nmed / med >= 3 ? "met" : "NOT met");
+
+  // The hierarchical QP on the same levels (dampers for the pairs, joint bounds on top), its
+  // own closed loop from the same start, in the same run.
+  control::ControllerSettings hs = system.controller_settings;
+  hs.solver = control::SolverKind::Hqp;
+  control::Controller hqp(m, hs, system.layout.capacity());
+  q = q_start;
+  model::forwardKinematics(m, kin, q);
+  build(hqp, true);
+  std::vector<double> hqp_times, hqp_iterations, hqp_active;
+  long long caps = 0;
+  for (int k = 0; k < cycles; ++k) {
+    model::forwardKinematics(m, kin, q);
+    proximity::computeProximity(*system.setup.proximity, m, kin, *system.setup.obstacles, data);
+    const auto input = buffer.fill(data, static_cast<std::uint64_t>(k + 1), 0);
+    control::StateInput state{static_cast<std::uint64_t>(k + 1), &q};
+    const Eigen::VectorXd command = hqp.step(state, input);
+    hqp_times.push_back(hqp.report().solver_time_us);
+    hqp_iterations.push_back(hqp.solveReport().iterations);
+    hqp_active.push_back(hqp.solveReport().active);
+    caps += hqp.solveReport().cap_reached ? 1 : 0;
+    model::integrate(m, q, command, dt, q);
+  }
+  const double hmed = percentile(hqp_times, 0.5), hp99 = percentile(hqp_times, 0.99);
+  std::printf(
+      "  hqp (dampers, joint bounds):     median %7.1f us   p99 %7.1f us (in the controller; "
+      "projection there: %.1f / %.1f us)\n",
+      hmed, hp99, percentile(in_controller, 0.5), percentile(in_controller, 0.99));
+  std::printf(
+      "  hqp active-set iterations median %.0f max %.0f, active inequalities median %.0f max %.0f, "
+      "cap reached %lld\n",
+      percentile(hqp_iterations, 0.5), percentile(hqp_iterations, 1.0), percentile(hqp_active, 0.5),
+      percentile(hqp_active, 1.0), caps);
+  std::printf("  hqp targets: median <= 100 us %s, p99 <= 300 us %s\n",
+              hmed <= 100 ? "met" : "NOT met", hp99 <= 300 ? "met" : "NOT met");
   return 0;
 }

@@ -13,6 +13,8 @@ namespace {
 constexpr double kDependent = 1e-9;
 /// Steps along a row below this (in its units per unit step) do not move it toward its bound.
 constexpr double kParallel = 1e-14;
+/// A multiplier above this holds its bound strictly (the optimum cannot slide off it for free).
+constexpr double kStrictMultiplier = 1e-9;
 
 }  // namespace
 
@@ -32,6 +34,10 @@ HqpSolver::HqpSolver(int max_levels, int max_rows, int nv, HqpSettings settings)
       hard_from_inequality_(static_cast<std::size_t>(max_levels * max_rows), 0),
       hard_level_(static_cast<std::size_t>(max_levels * max_rows), 0),
       hard_row_(static_cast<std::size_t>(max_levels * max_rows), 0),
+      hard_x_(Eigen::VectorXd::Zero(max_levels * max_rows)),
+      hard_p_(Eigen::VectorXd::Zero(max_levels * max_rows)),
+      level_x_(Eigen::VectorXd::Zero(std::max(max_rows, nv))),
+      level_p_(Eigen::VectorXd::Zero(std::max(max_rows, nv))),
       U_(Eigen::MatrixXd::Zero(nv, nv)),
       L_(Eigen::MatrixXd::Zero(nv, nv)),
       basis_of_(static_cast<std::size_t>(nv), -1),
@@ -74,6 +80,7 @@ void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
   x_ = last_;
   hard_count_ = 0;
   work_count_ = 0;
+  unique_level_ = -1;
   basis_ = 0;
   report.iterations = 0;
   report.active = 0;
@@ -90,9 +97,23 @@ void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
     start_ = x_;  // the level's share of q̇, for the report
     report.iterations += solveLevel(&level, i, report);
     report.step[index] = (x_ - start_).norm();
+    // An equality level whose rows have full rank in the null space left to it fixes q̇ (a
+    // full-rank posture closing the stack usually does): its objective is strictly convex there,
+    // so no level below can move q̇, and neither they nor the least-norm refinement need its rows
+    // as constraints. (Inequality rows do not qualify: one held at its bound with no violation
+    // adds curvature to the step's problem that the level's own optimum does not have; nor does
+    // a bound of a level above held with a zero multiplier: q̇ could leave it at no cost.)
+    if (report.rank[index] == nv_ - basis_ && !report.damped[index] &&
+        std::none_of(level.inequality.begin(), level.inequality.begin() + level.rows,
+                     [](unsigned char f) { return f != 0; }) &&
+        boundsAreStrict()) {
+      unique_level_ = i;
+      unique_rows_ = level.rows;
+      break;
+    }
     fixLevel(level, i);
   }
-  report.iterations += solveLevel(nullptr, -1, report);
+  if (unique_level_ < 0) report.iterations += solveLevel(nullptr, -1, report);
   // Active: inequality rows on a bound at the end (in the working set, or tight there after a
   // later level fixed the same direction), and the violated ones, fixed at what they reached.
   for (int h = 0; h < hard_count_; ++h) {
@@ -103,6 +124,9 @@ void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
         std::abs(s - hard_hi_[h]) <= tol)
       ++report.active;
   }
+  if (unique_level_ >= 0)
+    for (int k = 0; k < unique_rows_; ++k)
+      if (level_state_[static_cast<std::size_t>(k)] != kFree) ++report.active;
   qdot = x_;
   last_ = x_;
   // The next cycle starts each inequality row where the whole solve left it: at a bound only
@@ -117,6 +141,10 @@ void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
       warm_[static_cast<std::size_t>(hard_level_[hs])][static_cast<std::size_t>(hard_row_[hs])] =
           hard_state_[hs];
   }
+  if (unique_level_ >= 0)
+    for (int k = 0; k < unique_rows_; ++k)
+      warm_[static_cast<std::size_t>(unique_level_)][static_cast<std::size_t>(k)] =
+          level_state_[static_cast<std::size_t>(k)];
 }
 
 int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
@@ -174,11 +202,20 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
     double alpha = 1.0;
     int block_hard = -1, block_row = -1;
     unsigned char block_state = kFree;
+    // Row values and rates by matrix-vector products (the matrices are column-major).
+    auto hard_x = hard_x_.head(hard_count_), hard_p = hard_p_.head(hard_count_);
+    hard_x.noalias() = hard_.topRows(hard_count_) * x_;
+    hard_p.noalias() = hard_.topRows(hard_count_) * p_;
+    auto level_x = level_x_.head(m), level_p = level_p_.head(m);
+    if (m > 0) {
+      level_x.noalias() = level->J.topRows(m) * x_;
+      level_p.noalias() = level->J.topRows(m) * p_;
+    }
     for (int h = 0; h < hard_count_; ++h) {
       if (hard_state_[static_cast<std::size_t>(h)] != kFree) continue;
-      const double ap = hard_.row(h).dot(p_);
+      const double ap = hard_p[h];
       if (std::abs(ap) <= kParallel) continue;
-      const double ax = hard_.row(h).dot(x_);
+      const double ax = hard_x[h];
       const double bound = ap < 0 ? hard_lo_[h] : hard_hi_[h];
       if (!std::isfinite(bound)) continue;
       const double t = std::max(0.0, (bound - ax) / ap);
@@ -192,9 +229,9 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
     for (int k = 0; k < m; ++k) {
       const auto ks = static_cast<std::size_t>(k);
       if (!level->inequality[ks] || level_state_[ks] != kFree) continue;
-      const double d = level->J.row(k).dot(p_) + slack_[k];
+      const double d = level_p[k] + slack_[k];
       if (std::abs(d) <= kParallel) continue;
-      const double value = level->J.row(k).dot(x_) - slack_[k];
+      const double value = level_x[k] - slack_[k];
       const double bound = d < 0 ? level->lower[k] : level->upper[k];
       if (!std::isfinite(bound)) continue;
       const double t = std::max(0.0, (bound - value) / d);
@@ -212,7 +249,7 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
       if (level_state_[ks] == kFree)
         slack_[k] *= 1.0 - alpha;
       else
-        slack_[k] = level->J.row(k).dot(x_) -
+        slack_[k] = level_x[k] + alpha * level_p[k] -
                     (level_state_[ks] == kLower ? level->lower[k] : level->upper[k]);
     }
     if (block_hard >= 0) {
@@ -270,6 +307,20 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
   }
   report.cap_reached = true;
   return settings_.max_iterations;
+}
+
+bool HqpSolver::boundsAreStrict() const noexcept {
+  // After the last dual check: every working row is independent, and every inequality among
+  // them holds with a multiplier clearly of the right sign.
+  if (work_count_ != basis_) return false;
+  for (int b = 0; b < basis_; ++b) {
+    const unsigned char s =
+        hard_state_[static_cast<std::size_t>(basis_of_[static_cast<std::size_t>(b)])];
+    if (s == kFixed) continue;
+    const double signed_multiplier = s == kLower ? lambda_[b] : -lambda_[b];
+    if (!(signed_multiplier > kStrictMultiplier)) return false;
+  }
+  return true;
 }
 
 void HqpSolver::appendToBasis(int h) noexcept {

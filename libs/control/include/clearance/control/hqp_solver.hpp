@@ -70,6 +70,9 @@ class HqpSolver final : public StackSolver {
   void addWorking(int h) noexcept;
   void removeWorking(int h) noexcept;
   void appendToBasis(int h) noexcept;
+  /// Whether the working set after the last dual check is independent and holds each of its
+  /// inequalities with a multiplier clearly of the right sign.
+  bool boundsAreStrict() const noexcept;
   /// y = A⁺ res (damped) for A = rows_ (m x nv) projected onto the working set's null space:
   /// the step of the equality-constrained problem. Fills min σ and rank.
   void leastSquaresStep(int m, const LevelStack::Level* level, int level_index,
@@ -93,6 +96,7 @@ class HqpSolver final : public StackSolver {
   std::vector<unsigned char> hard_state_;
   std::vector<unsigned char> hard_from_inequality_;
   std::vector<int> hard_level_, hard_row_;  ///< the level and row each hard row came from
+  Eigen::VectorXd hard_x_, hard_p_, level_x_, level_p_;  ///< row values and rates of a step
   int hard_count_ = 0;
 
   // The working set and its orthonormal basis.
@@ -103,6 +107,7 @@ class HqpSolver final : public StackSolver {
   int basis_ = 0;
   std::vector<int> work_;  ///< hard rows in the working set, in order of entry
   int work_count_ = 0;
+  int unique_level_ = -1, unique_rows_ = 0;  ///< the level that fixed q̇ (-1: none) and its rows
 
   // The level's objective rows (equalities and inequality rows at a bound) and targets.
   Eigen::MatrixXd rows_;  ///< max_rows x nv
