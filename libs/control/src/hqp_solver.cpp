@@ -56,6 +56,8 @@ HqpSolver::HqpSolver(int max_levels, int max_rows, int nv, HqpSettings settings)
       tau_(Eigen::VectorXd::Zero(nv)),
       householder_(Eigen::VectorXd::Zero(nv)),
       zk_(Eigen::VectorXd::Zero(nv)),
+      zc_(Eigen::VectorXd::Zero(nv)),
+      old_(Eigen::MatrixXd::Zero(nv, nv)),
       y_(Eigen::VectorXd::Zero(std::max(max_rows, nv))),
       level_state_(static_cast<std::size_t>(max_rows), kFree),
       slack_(Eigen::VectorXd::Zero(max_rows)),
@@ -81,6 +83,9 @@ void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
   hard_count_ = 0;
   work_count_ = 0;
   unique_level_ = -1;
+  Z_.setIdentity();  // the null space of an empty working set
+  z_cols_ = nv_;
+  z_valid_ = true;
   basis_ = 0;
   report.iterations = 0;
   report.active = 0;
@@ -152,6 +157,11 @@ int HqpSolver::solveLevel(const LevelStack::Level* level, int level_index,
   const int m = level ? level->rows : 0;
   const double tol = settings_.feasibility_tolerance;
   const bool warm = level && warm_rows_[static_cast<std::size_t>(level_index)] == m;
+  track_z_ = nv_ - basis_ < m;
+  struct Untrack {
+    bool& flag;
+    ~Untrack() { flag = false; }
+  } untrack{track_z_};
   // The level's inequality rows start at a bound when they violate it, or when they ended the
   // previous cycle there (warm start); their slack makes either start feasible.
   for (int k = 0; k < m; ++k) {
@@ -348,6 +358,34 @@ void HqpSolver::appendToBasis(int h) noexcept {
   L_(basis_, basis_) = rest;
   basis_of_[static_cast<std::size_t>(basis_)] = h;
   ++basis_;
+  // Z is kept by rotations only inside a level that steps through it (a posture's blocking
+  // bounds); elsewhere (a solved level's rows, many at once) one QR at the next use is cheaper.
+  if (z_valid_ && track_z_)
+    removeFromNullSpace(basis_ - 1);
+  else
+    z_valid_ = false;
+}
+
+void HqpSolver::removeFromNullSpace(int column) noexcept {
+  // The new direction u lies in span Z (it is orthogonal to the rest of the basis): Givens
+  // rotations of Z's columns gather it into the last one, which is then dropped. O(nv·k).
+  const int k = z_cols_;
+  auto Z = Z_.leftCols(k);
+  auto c = zc_.head(k);
+  c.noalias() = Z.transpose() * U_.col(column);
+  for (int i = 0; i + 1 < k; ++i) {
+    const double a = c[i], b = c[i + 1], r = std::hypot(a, b);
+    if (!(r > 0)) continue;
+    const double cs = b / r, sn = a / r;
+    for (int row = 0; row < nv_; ++row) {
+      const double zi = Z(row, i), zj = Z(row, i + 1);
+      Z(row, i) = cs * zi - sn * zj;
+      Z(row, i + 1) = sn * zi + cs * zj;
+    }
+    c[i] = 0.0;
+    c[i + 1] = r;
+  }
+  --z_cols_;
 }
 
 void HqpSolver::addWorking(int h) noexcept {
@@ -369,9 +407,45 @@ void HqpSolver::removeWorking(int h) noexcept {
   while (b < basis_ && basis_of_[static_cast<std::size_t>(b)] != h)
     ++b;
   if (b == basis_) return;
+  // The rebuilt basis spans a subspace of the old one, of one dimension less or the same: the
+  // null space gains the old direction the new basis misses, or nothing.
+  const int before = basis_;
+  old_.leftCols(before) = U_.leftCols(before);
+  const bool z_was_valid = z_valid_;
+  z_valid_ = false;
   basis_ = b;
   for (int j = i; j < work_count_; ++j)
     appendToBasis(work_[static_cast<std::size_t>(j)]);
+  z_valid_ = z_was_valid && track_z_;
+  if (!z_valid_ || basis_ == before) return;
+  // The old column farthest from the new basis gives the direction (two passes of projection).
+  int best = -1;
+  double best_norm = 0.0;
+  auto w = zc_.head(nv_);
+  for (int j = 0; j < before; ++j) {
+    w = old_.col(j);
+    for (int pass = 0; pass < 2; ++pass) {
+      auto step = pass_.head(basis_);
+      step.noalias() = U_.leftCols(basis_).transpose() * w;
+      w.noalias() -= U_.leftCols(basis_) * step;
+    }
+    const double n = w.norm();
+    if (n > best_norm) best_norm = n, best = j;
+  }
+  if (best < 0 || !(best_norm > 0.5) || z_cols_ >= nv_) {
+    z_valid_ = false;  // rebuilt from the basis at the next use
+    return;
+  }
+  w = old_.col(best);
+  for (int pass = 0; pass < 2; ++pass) {
+    auto step = pass_.head(basis_);
+    step.noalias() = U_.leftCols(basis_).transpose() * w;
+    w.noalias() -= U_.leftCols(basis_) * step;
+    auto zstep = pass_.head(z_cols_);  // and away from Z, against rounding
+    zstep.noalias() = Z_.leftCols(z_cols_).transpose() * w;
+    w.noalias() -= Z_.leftCols(z_cols_) * zstep;
+  }
+  Z_.col(z_cols_++) = w / w.norm();
 }
 
 void HqpSolver::multipliers() noexcept {
@@ -455,7 +529,9 @@ void HqpSolver::leastSquaresStepInBasis(int m, int k, const LevelStack::Level* l
   res = target_.head(m);
   res.noalias() -= rows_.topRows(m) * x_;
   auto Z = Z_.leftCols(k);
-  if (r == 0) {
+  if (z_valid_ && z_cols_ == k) {
+    // kept up to date as rows entered and left the working set
+  } else if (r == 0) {
     Z.setIdentity();
   } else {
     // Householder QR of U (nv x r): Z = the last k columns of its orthogonal factor.
@@ -475,6 +551,8 @@ void HqpSolver::leastSquaresStepInBasis(int m, int k, const LevelStack::Level* l
       Z.bottomRows(nv_ - j).applyHouseholderOnTheLeft(H.col(j).tail(nv_ - j - 1), tau_[j],
                                                       householder_.data());
   }
+  z_valid_ = true;
+  z_cols_ = k;
   auto B = A_.topLeftCorner(m, k);
   B.noalias() = rows_.topRows(m) * Z;
   Eigen::MatrixXd& G = gram_[static_cast<std::size_t>(k)];

@@ -115,7 +115,14 @@ class HqpSolver final : public StackSolver {
   Eigen::MatrixXd A_, T_;    ///< max_rows x nv: rows_ projected; rows_ U
   std::vector<int> row_of_;  ///< level row of each objective row
   Eigen::MatrixXd Z_, H_;    ///< nv x nv: null-space basis (first k columns); Householder QR
-  Eigen::VectorXd tau_, householder_, zk_;
+  Eigen::VectorXd tau_, householder_, zk_, zc_;
+  Eigen::MatrixXd old_;  ///< nv x nv: the basis before a row left the working set
+  /// Z_'s first z_cols_ columns span the working set's null space while z_valid_ (kept by
+  /// rotations as rows enter, by one new column as one leaves; rebuilt by QR otherwise).
+  int z_cols_ = 0;
+  bool z_valid_ = false;
+  bool track_z_ = false;  ///< inside a level that steps through Z
+  void removeFromNullSpace(int column) noexcept;
   Eigen::VectorXd y_;
   std::vector<Eigen::MatrixXd> gram_;  ///< by size m
   std::vector<Eigensystem> eigen_;     ///< by size m
