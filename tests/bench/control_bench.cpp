@@ -89,6 +89,7 @@ int main() {
       ds.rows = deployment.control.damper_rows;
       ds.damping = deployment.control.damper_damping;
       ds.security = deployment.control.damper_security;
+      ds.influence = deployment.control.damper_influence;
       c.push(std::make_unique<control::VelocityDamperTask>("collision", m.nv,
                                                            system.layout.capacity(), ds),
              2);

@@ -70,7 +70,8 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
                "position_bound_gain",
                "damper_damping",
                "damper_security",
-               "damper_rows"});
+               "damper_rows",
+               "damper_influence"});
   const auto positive = [&](const char* key, double& value, const char* unit) {
     if (const auto n = node[key]) value = in.positive(n, std::string("control.") + key, unit);
   };
@@ -123,6 +124,10 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
   positive("damper_damping", out.damper_damping, "m/s");
   if (const auto n = node["damper_security"])
     out.damper_security = in.nonNegative(n, "control.damper_security");
+  positive("damper_influence", out.damper_influence, "m");
+  if (out.damper_influence <= out.damper_security)
+    in.fail(node["damper_influence"] ? node["damper_influence"] : node, "control.damper_influence",
+            "expected above control.damper_security = " + std::to_string(out.damper_security));
   if (const auto n = node["damper_rows"])
     out.damper_rows = static_cast<int>(in.integer(n, "control.damper_rows", 1, 1024));
   if (out.rate_hz > 100000) in.fail(node["rate_hz"], "control.rate_hz", "expected at most 100 kHz");

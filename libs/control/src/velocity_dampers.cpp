@@ -22,14 +22,12 @@ void VelocityDamperTask::update(const TaskContext& c) noexcept {
   for (int i = 0; i < c.sample_count; ++i) {
     const DistanceSample& s = c.samples[i];
     if (s.pair >= filter_.size() || !filter_[s.pair]) continue;
-    if (!s.exact || !s.gradient || !(s.distance < s.activation)) continue;
+    if (!s.exact || !s.gradient || !(s.distance < influence(s))) continue;
     candidates_.push_back(i);
   }
   std::sort(candidates_.begin(), candidates_.end(), [&](int a, int b) {
-    return c.samples[a].distance - c.samples[a].activation <
-               c.samples[b].distance - c.samples[b].activation ||
-           (c.samples[a].distance - c.samples[a].activation ==
-                c.samples[b].distance - c.samples[b].activation &&
+    return c.samples[a].distance < c.samples[b].distance ||
+           (c.samples[a].distance == c.samples[b].distance &&
             c.samples[a].pair < c.samples[b].pair);
   });
   active_ = static_cast<int>(candidates_.size());
@@ -43,12 +41,13 @@ void VelocityDamperTask::update(const TaskContext& c) noexcept {
   upper_.setConstant(std::numeric_limits<double>::infinity());
   for (int r = 0; r < used; ++r) {
     const DistanceSample& s = c.samples[candidates_[static_cast<std::size_t>(r)]];
-    if (r == 0) closest_margin_ = s.distance - s.activation;
-    // The interval between the security and influence distances; an activation at or below
+    const double di = influence(s);
+    if (r == 0) closest_margin_ = s.distance - di;
+    // The interval between the security and influence distances; an influence at or below
     // the security distance leaves no room to brake: the row then only forbids approaching.
-    const double span = std::max(s.activation - settings_.security, 1e-9);
+    const double span = std::max(di - settings_.security, 1e-9);
     jacobian_.row(r) = s.gradientVector(nv_).transpose();
-    error_[r] = s.distance - s.activation;
+    error_[r] = s.distance - di;
     lower_[r] = -settings_.damping * (s.distance - settings_.security) / span;
     reference_[r] = std::max(lower_[r], 0.0);  // the projection solver's reading: stop or leave
   }

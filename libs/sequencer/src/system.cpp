@@ -71,6 +71,13 @@ System::System(const config::DeploymentConfig& deployment)
     if (m.linkIndex(link) < 0)
       throw config::ConfigError(deployment.path + ": robot.frames." + role + ": no link '" + link +
                                 "' in " + setup.robot.urdf_path);
+  if (deployment.control.damper_influence > deployment.proximity.monitoring_distance)
+    throw config::ConfigError(
+        deployment.path + ": control.damper_influence " +
+        std::to_string(deployment.control.damper_influence) +
+        " m: expected at most proximity.monitoring_distance = " +
+        std::to_string(deployment.proximity.monitoring_distance) +
+        " m (pairs farther than that are culled, and a damper needs them exact)");
   double vmax = 0.0;
   for (const model::Joint& j : m.joints)
     if (j.v_index >= 0 && j.type != model::JointType::Floating && std::isfinite(j.velocity_limit))

@@ -127,6 +127,7 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
     settings.rows = std::min(cc.damper_rows, cc.max_rows);
     settings.damping = cc.damper_damping;
     settings.security = cc.damper_security;
+    settings.influence = cc.damper_influence;
     const PairLayout& layout = c.system->layout;
     auto task =
         std::make_unique<control::VelocityDamperTask>(s.name, m.nv, layout.capacity(), settings);

@@ -200,7 +200,9 @@ class CollisionTask final : public Task {
 /// Velocity dampers (Kanoun/Faverjon-Tournassoud, as mc_rtc's collision constraints): for each
 /// pair closer than its activation (influence) distance δ_i, the inequality row
 ///     ∇δ · q̇ ≥ −ξ (δ − δ_s) / (δ_i − δ_s),
-/// with δ_s the security distance and ξ the damping (m/s). For the hierarchical QP only
+/// with δ_s the security distance and ξ the damping (m/s); the bound relaxes over a time
+/// constant (δ_i − δ_s)/ξ, so ξ²/(δ_i − δ_s) is the deceleration it asks of a pair entering at
+/// ξ, which must stay well inside what q̈_max allows. For the hierarchical QP only
 /// (`control.solver: hqp`). Continuity at activation: a pair enters at δ = δ_i with the bound −ξ,
 /// slack while it approaches slower than ξ, and the bound tightens continuously to 0 at δ_s (and
 /// asks the pair to separate below it). The closest active pairs get the rows (closest first);
@@ -209,8 +211,12 @@ class VelocityDamperTask final : public Task {
  public:
   struct Settings {
     int rows = 16;
-    double damping = 0.5;     ///< ξ (m/s): the approach speed allowed at δ_i
-    double security = 0.002;  ///< δ_s (m)
+    double damping = 0.2;     ///< ξ (m/s): the approach speed allowed at δ_i
+    double security = 0.005;  ///< δ_s (m)
+    /// δ_i (m): a pair's dampers act below the larger of this and its own activation distance
+    /// (the paper's α of 1 cm leaves no room to brake at q̈_max; mc_rtc uses about 5 cm). The
+    /// pairs must be computed exactly that far (proximity.monitoring_distance).
+    double influence = 0.05;
   };
   VelocityDamperTask(std::string name, int nv, int pair_capacity, Settings settings);
   const char* type() const override { return "dampers"; }
@@ -225,6 +231,9 @@ class VelocityDamperTask final : public Task {
   void setPairFilter(std::vector<char> use) { filter_ = std::move(use); }
 
  private:
+  double influence(const DistanceSample& s) const {
+    return std::max(s.activation, settings_.influence);
+  }
   Settings settings_;
   int nv_;
   std::vector<char> filter_;
