@@ -82,17 +82,18 @@ class ScenarioReader {
       // A frame's position, plus `offset` (world axes) when given.
       t.kind = TargetSpec::Kind::Frame;
       t.link = frame(node["frame"], key + ".frame");
-    } else if (node["offset"]) {
-    } else if (node["position"]) {
-      t.kind = TargetSpec::Kind::Absolute;
-      t.position = in_.vector3(node["position"], key + ".position");
     } else if (node["obstacle"]) {
+      // An obstacle's centre, plus `offset` (world axes) when given.
       t.kind = TargetSpec::Kind::Obstacle;
       t.name = in_.text(node["obstacle"], key + ".obstacle");
       bool known = false;
       for (const auto& o : sys_.deployment().proximity.obstacles)
         known = known || o.name == t.name;
       if (!known) in_.fail(node["obstacle"], key + ".obstacle", "no obstacle '" + t.name + "'");
+    } else if (node["offset"]) {
+    } else if (node["position"]) {
+      t.kind = TargetSpec::Kind::Absolute;
+      t.position = in_.vector3(node["position"], key + ".position");
     }
     if (node["rpy"]) {
       const Eigen::Vector3d rpy = in_.vector3(node["rpy"], key + ".rpy");

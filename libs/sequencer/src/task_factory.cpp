@@ -38,7 +38,7 @@ Eigen::Vector3d targetPoint(const TargetSpec& t, const Eigen::Vector3d& current,
         link.translation() = c.kinematics->link_position[static_cast<std::size_t>(o.link)];
         pose = link * pose;
       }
-      return pose.translation();
+      return pose.translation() + t.position;
     }
   }
   return current;

@@ -366,6 +366,33 @@ TEST(SimCli, HqpRunsTheContactScenariosWithoutCollisionOrJump) {
   EXPECT_NE(bad.output.find("--solver"), std::string::npos) << bad.output;
 }
 
+// METHOD.md §5: the equality task holds the hand at the ball's activation distance and the reach
+// stalls; velocity dampers let it slide around and come closer, and it completes.
+TEST(SimCli, StuckStallsWithTheProjectionSolverAndCompletesWithHqp) {
+  for (const std::string robot : {"humanoid", "jvrc1"}) {
+    SCOPED_TRACE(robot);
+    const auto reduction = [](const Sim& s) {
+      for (const auto& t : s.summary["tasks"])
+        if (t["name"] == "reach")
+          return 1.0 - t["final_error"].get<double>() / t["initial_error"].get<double>();
+      return 0.0;
+    };
+    const Sim hqp = runSim("--config " + deployment(robot) + " --scenario " + scenario("stuck") +
+                           " --solver hqp");
+    const Sim projection = runSim("--config " + deployment(robot) + " --scenario " +
+                                  scenario("stuck") + " --solver projection");
+    ASSERT_EQ(hqp.exit_code, 0) << hqp.output;
+    EXPECT_EQ(projection.exit_code, 1) << "the paper's law is expected to stall here";
+    EXPECT_GE(reduction(hqp), 0.9);
+    EXPECT_LT(reduction(projection), 0.8);
+    EXPECT_EQ(hqp.summary["collisions"].get<int>(), 0);
+    EXPECT_EQ(projection.summary["collisions"].get<int>(), 0);
+    EXPECT_LE(hqp.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
+    std::cout << "[ stuck / " << robot << " ] reach error down " << 100 * reduction(hqp)
+              << " % with hqp, " << 100 * reduction(projection) << " % with projection\n";
+  }
+}
+
 TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
   for (const std::string robot : {"humanoid", "jvrc1"}) {
     if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;

@@ -94,11 +94,14 @@ struct StressRun {
   int reached = 0;
 };
 
-StressRun run(const std::string& robot, const std::string& scenario_path, bool avoidance) {
-  const std::string out = testing::makeTempDir("stress-" + robot + (avoidance ? "" : "-free"));
-  const auto r = testing::runCommand(testing::cliPath() + " sim --quiet --config " +
-                                     deployment(robot) + " --scenario " + scenario_path +
-                                     " --out " + out + (avoidance ? "" : " --no-avoidance"));
+StressRun run(const std::string& robot, const std::string& scenario_path, bool avoidance,
+              const std::string& solver = "projection") {
+  const std::string out =
+      testing::makeTempDir("stress-" + robot + "-" + solver + (avoidance ? "" : "-free"));
+  const auto r =
+      testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment(robot) +
+                          " --scenario " + scenario_path + " --out " + out + " --solver " + solver +
+                          (avoidance ? "" : " --no-avoidance"));
   StressRun s;
   s.summary = nlohmann::json::parse(r.output);
   // Reach: the error below 1 cm at some step of the target's window.
@@ -154,6 +157,39 @@ void twoHundredTargets(const std::string& robot) {
   for (const auto& t : j["transitions"])
     EXPECT_LE(t["dq_jump"].get<double>(), 20.0 * 0.005) << t["event"];
   EXPECT_GE(avoided.reached, static_cast<int>(std::ceil(0.8 * free.reached)));
+}
+
+/// The same 200 targets with the hierarchical QP (velocity dampers, joint bounds) and with the
+/// projection solver: the inequalities must reach more targets, with no collision and no step
+/// above q̈_max·dt.
+void hqpAgainstProjection(const std::string& robot) {
+  if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1"))
+    GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED to the shared/ folder";
+  const sequencer::System system(config::loadDeploymentConfig(deployment(robot)));
+  const std::string path = testing::makeTempDir("stress-hqp-" + robot) + "/stress.yaml";
+  const auto targets = reachTargets(system, 7);
+  ASSERT_EQ(static_cast<int>(targets.size()), kTargets) << "too few collision-free samples";
+  std::ofstream(path) << stressScenario(targets);
+  const StressRun hqp = run(robot, path, true, "hqp");
+  const StressRun projection = run(robot, path, true, "projection");
+  const auto& j = hqp.summary;
+  std::cout << "[ stress / " << robot << " ] reach rate " << hqp.reached << "/" << kTargets
+            << " with hqp, " << projection.reached << "/" << kTargets
+            << " with projection; hqp: max_dq_step " << j["max_dq_step"] << ", min distance "
+            << j["min_distance"]["value"] << " (" << j["min_distance"]["a"] << " / "
+            << j["min_distance"]["b"] << "), iterations " << j["solver"]["iterations"]
+            << ", cap reached " << j["solver"]["cap_reached"] << "\n";
+  EXPECT_EQ(j["collisions"].get<int>(), 0);
+  EXPECT_EQ(j["limited_steps"].get<int>(), 0);
+  EXPECT_LE(j["max_dq_step"].get<double>(), 20.0 * 0.005);
+  EXPECT_GT(hqp.reached, projection.reached);
+}
+
+TEST(Stress, HqpReachesMoreTargetsThanProjectionOnJvrc1) {
+  hqpAgainstProjection("jvrc1");
+}
+TEST(Stress, HqpReachesMoreTargetsThanProjectionOnTheHumanoid) {
+  hqpAgainstProjection("humanoid");
 }
 
 // JVRC-1 with the paper-like pair set and the ball: 172/200 reached with avoidance against
