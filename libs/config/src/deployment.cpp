@@ -71,6 +71,7 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
                "damper_damping",
                "damper_security",
                "damper_rows",
+               "damper_overrides",
                "damper_influence"});
   const auto positive = [&](const char* key, double& value, const char* unit) {
     if (const auto n = node[key]) value = in.positive(n, std::string("control.") + key, unit);
@@ -128,6 +129,25 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
   if (out.damper_influence <= out.damper_security)
     in.fail(node["damper_influence"] ? node["damper_influence"] : node, "control.damper_influence",
             "expected above control.damper_security = " + std::to_string(out.damper_security));
+  if (const auto list = node["damper_overrides"]) {
+    const std::string key = "control.damper_overrides";
+    if (!list.IsSequence())
+      in.fail(list, key,
+              "expected a list of {pair: [A, B], damping: XI, security: DS, influence: DI}");
+    for (const auto& item : list) {
+      in.onlyKeys(item, key + "[]", {"pair", "damping", "security", "influence"});
+      ControlConfig::DamperOverride o;
+      o.pair = in.pattern(in.require(item, "pair", key + "[].pair", "two link patterns [A, B]"),
+                          key + "[].pair");
+      if (item["damping"]) o.damping = in.positive(item["damping"], key + "[].damping", "m/s");
+      if (item["security"]) o.security = in.nonNegative(item["security"], key + "[].security");
+      if (item["influence"])
+        o.influence = in.positive(item["influence"], key + "[].influence", "m");
+      if (!o.damping && !o.security && !o.influence)
+        in.fail(item, key + "[]", "expected at least one of damping, security, influence");
+      out.damper_overrides.push_back(o);
+    }
+  }
   if (const auto n = node["damper_rows"])
     out.damper_rows = static_cast<int>(in.integer(n, "control.damper_rows", 1, 1024));
   if (out.rate_hz > 100000) in.fail(node["rate_hz"], "control.rate_hz", "expected at most 100 kHz");

@@ -45,10 +45,11 @@ void VelocityDamperTask::update(const TaskContext& c) noexcept {
     if (r == 0) closest_margin_ = s.distance - di;
     // The interval between the security and influence distances; an influence at or below
     // the security distance leaves no room to brake: the row then only forbids approaching.
-    const double span = std::max(di - settings_.security, 1e-9);
+    const double ds = security(s.pair);
+    const double span = std::max(di - ds, 1e-9);
     jacobian_.row(r) = s.gradientVector(nv_).transpose();
     error_[r] = s.distance - di;
-    lower_[r] = -settings_.damping * (s.distance - settings_.security) / span;
+    lower_[r] = -damping(s.pair) * (s.distance - ds) / span;
     reference_[r] = std::max(lower_[r], 0.0);  // the projection solver's reading: stop or leave
   }
 }

@@ -1,5 +1,7 @@
 #include "clearance/sequencer/task_factory.hpp"
 
+#include <fnmatch.h>
+
 #include <stdexcept>
 
 #include "clearance/model/kinematics.hpp"
@@ -129,6 +131,29 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
     settings.security = cc.damper_security;
     settings.influence = cc.damper_influence;
     const PairLayout& layout = c.system->layout;
+    if (!cc.damper_overrides.empty()) {
+      const auto n = static_cast<std::size_t>(layout.capacity());
+      settings.damping_by_key.assign(n, settings.damping);
+      settings.security_by_key.assign(n, settings.security);
+      settings.influence_by_key.assign(n, settings.influence);
+      // Obstacle pairs match the names of the obstacles present when the task is built.
+      for (int k = 0; k < layout.capacity(); ++k) {
+        const auto names = c.system->pairNames(static_cast<control::PairKey>(k));
+        for (const auto& o : cc.damper_overrides) {
+          const auto match = [](const std::string& glob, const std::string& name) {
+            return fnmatch(glob.c_str(), name.c_str(), 0) == 0;
+          };
+          const bool hit =
+              (match(o.pair.first, names.first) && match(o.pair.second, names.second)) ||
+              (match(o.pair.first, names.second) && match(o.pair.second, names.first));
+          if (!hit) continue;
+          const auto key = static_cast<std::size_t>(k);
+          if (o.damping) settings.damping_by_key[key] = *o.damping;
+          if (o.security) settings.security_by_key[key] = *o.security;
+          if (o.influence) settings.influence_by_key[key] = *o.influence;
+        }
+      }
+    }
     auto task =
         std::make_unique<control::VelocityDamperTask>(s.name, m.nv, layout.capacity(), settings);
     task->setPairFilter(pairFilter(s.pairs, layout));

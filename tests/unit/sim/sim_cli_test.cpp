@@ -393,6 +393,39 @@ TEST(SimCli, StuckStallsWithTheProjectionSolverAndCompletesWithHqp) {
   }
 }
 
+// control.damper_overrides: a larger security distance for the right arm against the ball holds
+// it off there (the default, 5 mm, lets the stuck scenario's hand come that close).
+TEST(SimCli, DamperOverridesApplyByPairPattern) {
+  const std::string dir = testing::makeTempDir("sim-dampers");
+  std::ifstream in(deployment("humanoid"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("../robots"), 9, testing::sourceDir() + "/config/robots");
+  yaml.replace(yaml.find("../scenarios"), 12, testing::sourceDir() + "/config/scenarios");
+  yaml.replace(yaml.find("../qos"), 6, testing::sourceDir() + "/config/qos");
+  const auto at = yaml.find("\ncontrol:\n") + 10;
+  const std::string good = yaml.substr(0, at) +
+                           "  damper_overrides:\n    - {pair: [\"r_*\", ball], security: 0.03}\n" +
+                           yaml.substr(at);
+  const Sim s = runSim("--config " + writeFile(dir, "good.yaml", good) + " --scenario " +
+                       scenario("stuck") + " --solver hqp");
+  ASSERT_TRUE(s.exit_code == 0 || s.exit_code == 1) << s.output;
+  double closest = 1.0;
+  for (const auto& p : s.summary["pairs"])
+    if (p["b"] == "ball" && p["a"].get<std::string>().rfind("r_", 0) == 0)
+      closest = std::min(closest, p["min_distance"].get<double>());
+  EXPECT_GT(closest, 0.025);
+  EXPECT_EQ(s.summary["collisions"].get<int>(), 0);
+  const std::string bad =
+      yaml.substr(0, at) + "  damper_overrides:\n    - {pair: [\"r_*\", ball]}\n" + yaml.substr(at);
+  const auto refused = testing::runCommand(testing::cliPath() + " sim --quiet --config " +
+                                               writeFile(dir, "bad.yaml", bad) + " --solver hqp",
+                                           true);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("damper_overrides"), std::string::npos) << refused.output;
+}
+
 TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
   for (const std::string robot : {"humanoid", "jvrc1"}) {
     if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;

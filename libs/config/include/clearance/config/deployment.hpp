@@ -109,13 +109,20 @@ struct ControlConfig {
   /// projection (eq. 4-5) | hqp (hierarchical QP with inequalities: velocity dampers for the
   /// collision tasks, joint limits as bounds of a top level).
   std::string solver = "projection";
-  int hqp_max_iterations = 50;       ///< active-set iterations per level
-  bool acceleration_bounds = true;   ///< hqp: |q̇ − q̇(τ⁻)| ≤ q̈_max·dt at the top level
+  int hqp_max_iterations = 50;      ///< active-set iterations per level
+  bool acceleration_bounds = true;  ///< hqp: |q̇ − q̇(τ⁻)| ≤ q̈_max·dt at the top level
   double position_bound_gain = 10.0;  ///< hqp: q̇ toward a joint limit ≤ this × its distance (1/s)
-  double damper_damping = 0.2;     ///< hqp: ξ of the velocity dampers (m/s)
-  double damper_security = 0.005;  ///< hqp: δ_s of the velocity dampers (m)
-  double damper_influence = 0.05;  ///< hqp: δ_i, at least each pair's activation (m)
-  int damper_rows = 16;            ///< hqp: rows of a collision task's dampers
+  double damper_damping = 0.2;        ///< hqp: ξ of the velocity dampers (m/s)
+  double damper_security = 0.005;     ///< hqp: δ_s of the velocity dampers (m)
+  double damper_influence = 0.05;     ///< hqp: δ_i, at least each pair's activation (m)
+  int damper_rows = 16;               ///< hqp: rows of a collision task's dampers
+  /// hqp: per-pair damper settings, `{pair: [A, B], damping, security, influence}` with glob
+  /// patterns over link names (or an obstacle name), either order; later entries win.
+  struct DamperOverride {
+    PairPattern pair;
+    std::optional<double> damping, security, influence;
+  };
+  std::vector<DamperOverride> damper_overrides;
 };
 
 /// The highest DDS domain id: with the RTPS standard port mapping (7400 + 250 * domain + ...)

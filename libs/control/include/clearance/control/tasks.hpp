@@ -217,6 +217,8 @@ class VelocityDamperTask final : public Task {
     /// (the paper's α of 1 cm leaves no room to brake at q̈_max; mc_rtc uses about 5 cm). The
     /// pairs must be computed exactly that far (proximity.monitoring_distance).
     double influence = 0.05;
+    /// Per pair key (empty: the values above for every pair): ξ, δ_s and δ_i of each pair.
+    std::vector<double> damping_by_key, security_by_key, influence_by_key;
   };
   VelocityDamperTask(std::string name, int nv, int pair_capacity, Settings settings);
   const char* type() const override { return "dampers"; }
@@ -232,7 +234,15 @@ class VelocityDamperTask final : public Task {
 
  private:
   double influence(const DistanceSample& s) const {
-    return std::max(s.activation, settings_.influence);
+    return std::max(s.activation, settings_.influence_by_key.empty()
+                                      ? settings_.influence
+                                      : settings_.influence_by_key[s.pair]);
+  }
+  double damping(PairKey key) const {
+    return settings_.damping_by_key.empty() ? settings_.damping : settings_.damping_by_key[key];
+  }
+  double security(PairKey key) const {
+    return settings_.security_by_key.empty() ? settings_.security : settings_.security_by_key[key];
   }
   Settings settings_;
   int nv_;
