@@ -14,6 +14,9 @@ VelocityDamperTask::VelocityDamperTask(std::string name, int nv, int pair_capaci
       filter_(static_cast<std::size_t>(pair_capacity), 1) {
   makeInequalities();
   candidates_.reserve(static_cast<std::size_t>(pair_capacity));
+  key_row_.assign(static_cast<std::size_t>(pair_capacity), -1);
+  row_key_.assign(static_cast<std::size_t>(settings.rows), -1);
+  row_sample_.assign(static_cast<std::size_t>(settings.rows), -1);
 }
 
 void VelocityDamperTask::update(const TaskContext& c) noexcept {
@@ -31,18 +34,65 @@ void VelocityDamperTask::update(const TaskContext& c) noexcept {
             c.samples[a].pair < c.samples[b].pair);
   });
   active_ = static_cast<int>(candidates_.size());
-  const int used = std::min(active_, rows());
-  overflow_ = active_ - used;
+  if (active_ > 0) {
+    const DistanceSample& s = c.samples[candidates_[0]];
+    closest_margin_ = s.distance - influence(s);
+  }
+  // A pair keeps its row while it stays within its influence distance, so that a row means the
+  // same pair from one cycle to the next (the solver's warm start is by row). Pairs that left
+  // free their rows; the closest pairs without one take free rows, or the row of a held pair
+  // farther than them by kHandOverMargin.
+  for (int r = 0; r < rows(); ++r)
+    row_sample_[static_cast<std::size_t>(r)] = -1;
+  for (int i : candidates_) {
+    const int r = key_row_[c.samples[i].pair];
+    if (r >= 0) row_sample_[static_cast<std::size_t>(r)] = i;
+  }
+  for (int r = 0; r < rows(); ++r) {
+    auto& key = row_key_[static_cast<std::size_t>(r)];
+    if (key >= 0 && row_sample_[static_cast<std::size_t>(r)] < 0) {
+      key_row_[static_cast<std::size_t>(key)] = -1;
+      key = -1;
+    }
+  }
+  overflow_ = 0;
+  for (int i : candidates_) {
+    const DistanceSample& s = c.samples[i];
+    if (key_row_[s.pair] >= 0) continue;
+    int row = -1;
+    for (int r = 0; r < rows() && row < 0; ++r)
+      if (row_key_[static_cast<std::size_t>(r)] < 0) row = r;
+    if (row < 0) {
+      int farthest = -1;
+      double far = -std::numeric_limits<double>::infinity();
+      for (int r = 0; r < rows(); ++r) {
+        const double d = c.samples[row_sample_[static_cast<std::size_t>(r)]].distance;
+        if (d > far) far = d, farthest = r;
+      }
+      if (farthest >= 0 && s.distance < far - kHandOverMargin) {
+        row = farthest;
+        key_row_[static_cast<std::size_t>(row_key_[static_cast<std::size_t>(row)])] = -1;
+      }
+    }
+    if (row < 0) {
+      ++overflow_;
+      continue;
+    }
+    row_key_[static_cast<std::size_t>(row)] = static_cast<int>(s.pair);
+    key_row_[s.pair] = row;
+    row_sample_[static_cast<std::size_t>(row)] = i;
+  }
   overflow_total_ += overflow_;
   jacobian_.setZero();
   error_.setZero();
   reference_.setZero();
   lower_.setConstant(-std::numeric_limits<double>::infinity());
   upper_.setConstant(std::numeric_limits<double>::infinity());
-  for (int r = 0; r < used; ++r) {
-    const DistanceSample& s = c.samples[candidates_[static_cast<std::size_t>(r)]];
+  for (int r = 0; r < rows(); ++r) {
+    const int i = row_sample_[static_cast<std::size_t>(r)];
+    if (i < 0) continue;
+    const DistanceSample& s = c.samples[i];
     const double di = influence(s);
-    if (r == 0) closest_margin_ = s.distance - di;
     // The interval between the security and influence distances; an influence at or below
     // the security distance leaves no room to brake: the row then only forbids approaching.
     const double ds = security(s.pair);

@@ -221,6 +221,9 @@ class VelocityDamperTask final : public Task {
     std::vector<double> damping_by_key, security_by_key, influence_by_key;
   };
   VelocityDamperTask(std::string name, int nv, int pair_capacity, Settings settings);
+  /// How much closer (m) a pair without a row must be than the farthest pair holding one to
+  /// take its row when all rows are held.
+  static constexpr double kHandOverMargin = 1e-3;
   const char* type() const override { return "dampers"; }
   bool isConstraint() const override { return true; }
   bool keepsOwnContinuity() const override { return true; }
@@ -248,6 +251,7 @@ class VelocityDamperTask final : public Task {
   int nv_;
   std::vector<char> filter_;
   std::vector<int> candidates_;
+  std::vector<int> key_row_, row_key_, row_sample_;  ///< pair → row, row → pair, row → sample
   int active_ = 0, overflow_ = 0;
   long long overflow_total_ = 0;
   double closest_margin_ = 0.0;
