@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "clearance/control/hqp_solver.hpp"
+#include "clearance/control/tasks.hpp"
 
 namespace clearance {
 namespace {
@@ -307,6 +308,70 @@ TEST(HqpSolver, AnInequalityAtTheTopBoundsTheLevelsBelow) {
   EXPECT_NEAR(x[1], 1.0, 1e-12);
   EXPECT_NEAR(x[2], 0.0, 1e-12);
   EXPECT_EQ(report.active, 1);
+}
+
+// A velocity damper appears at δ = δ_i with its bound −ξ already slack for a pair approaching
+// slower than ξ: the cycle it activates, q̇ is what it was without it (no jump); it then binds
+// as the pair closes, and stops the approach before δ_s.
+TEST(VelocityDampers, ActivateSlackAndBindAsThePairCloses) {
+  const int nv = 4;
+  const VectorXd gradient = (VectorXd(nv) << 0.6, -0.3, 0.2, 0.1).finished();  // ∇δ (m/rad)
+  control::VelocityDamperTask::Settings ds;
+  ds.rows = 2;
+  ds.damping = 0.2;
+  ds.security = 0.005;
+  ds.influence = 0.05;
+  control::VelocityDamperTask dampers("dampers", nv, 1, ds);
+  control::DistanceSample sample;
+  sample.pair = 0;
+  sample.activation = 0.01;  // the pair's own α: the influence distance is the larger
+  sample.exact = true;
+  sample.gradient = gradient.data();
+  // A goal that drives the pair closed at 0.1 m/s (< ξ): ∇δ·q̇ = −0.1.
+  control::LevelStack with(2, 4, nv), without(1, 4, nv);
+  with.count = 2;  // the dampers, then the goal
+  without.count = 1;
+  for (control::LevelStack* stack : {&with, &without}) {
+    auto& goal = stack->levels[static_cast<std::size_t>(stack->count - 1)];
+    goal.rows = 1;
+    goal.J.row(0) = gradient.transpose();
+    goal.r[0] = -0.1;
+  }
+  control::HqpSolver solver(2, 4, nv), reference(1, 4, nv);
+  control::SolveReport report(2), reference_report(1);
+  VectorXd q_dot(nv), free_q_dot(nv);
+  const auto solveAt = [&](double distance) {
+    sample.distance = distance;
+    control::TaskContext context;
+    context.samples = &sample;
+    context.sample_count = 1;
+    dampers.update(context);
+    auto& top = with.levels[0];
+    top.rows = dampers.rows();
+    top.J.topRows(top.rows) = dampers.jacobian();
+    top.lower.head(top.rows) = dampers.lower();
+    top.upper.head(top.rows) = dampers.upper();
+    for (int k = 0; k < top.rows; ++k)
+      top.inequality[static_cast<std::size_t>(k)] = 1;
+    solver.solve(with, q_dot, report);
+    reference.solve(without, free_q_dot, reference_report);
+  };
+  solveAt(0.0501);  // outside: no row
+  EXPECT_EQ(dampers.activePairs(), 0);
+  const VectorXd before = q_dot;
+  solveAt(0.0499);  // just inside δ_i: the bound is −ξ·(δ − δ_s)/(δ_i − δ_s) ≈ −0.1998
+  EXPECT_EQ(dampers.activePairs(), 1);
+  EXPECT_NEAR(dampers.lower()[0], -0.2 * (0.0499 - 0.005) / 0.045, 1e-12);
+  EXPECT_EQ(report.active, 0);
+  EXPECT_LT((q_dot - before).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_LT((q_dot - free_q_dot).lpNorm<Eigen::Infinity>(), 1e-12);
+  // Closer, the bound binds: the approach is limited to ξ (δ − δ_s)/(δ_i − δ_s) < 0.1 m/s.
+  solveAt(0.02);
+  EXPECT_EQ(report.active, 1);
+  EXPECT_NEAR(gradient.dot(q_dot), -0.2 * 0.015 / 0.045, 1e-10);
+  // Below δ_s the bound asks the pair to separate.
+  solveAt(0.004);
+  EXPECT_GT(gradient.dot(q_dot), 0.0);
 }
 
 }  // namespace
