@@ -214,6 +214,8 @@ int main() {
   build(hqp, true);
   std::vector<double> hqp_times, hqp_iterations, hqp_active;
   long long caps = 0;
+  int most_pairs = 0;
+  auto* dampers = dynamic_cast<control::VelocityDamperTask*>(hqp.find("collision"));
   for (int k = 0; k < cycles; ++k) {
     model::forwardKinematics(m, kin, q);
     proximity::computeProximity(*system.setup.proximity, m, kin, *system.setup.obstacles, data);
@@ -224,6 +226,7 @@ int main() {
     hqp_iterations.push_back(hqp.solveReport().iterations);
     hqp_active.push_back(hqp.solveReport().active);
     caps += hqp.solveReport().cap_reached ? 1 : 0;
+    most_pairs = std::max(most_pairs, dampers->activePairs());
     model::integrate(m, q, command, dt, q);
   }
   const double hmed = percentile(hqp_times, 0.5), hp99 = percentile(hqp_times, 0.99);
@@ -236,6 +239,10 @@ int main() {
       "cap reached %lld\n",
       percentile(hqp_iterations, 0.5), percentile(hqp_iterations, 1.0), percentile(hqp_active, 0.5),
       percentile(hqp_active, 1.0), caps);
+  std::printf(
+      "  dampers: up to %d pairs within their influence distance, %lld cycle-pairs without a "
+      "row (%d rows)\n",
+      most_pairs, dampers->overflowTotal(), dampers->rows());
   std::printf("  hqp targets: median <= 100 us %s, p99 <= 300 us %s\n",
               hmed <= 100 ? "met" : "NOT met", hp99 <= 300 ? "met" : "NOT met");
   return 0;

@@ -345,19 +345,24 @@ TEST(SimCli, BallObstacleEngagesTheBall) {
 
 // The hierarchical QP (issue 9) on the scenarios with contacts: velocity dampers hold the pairs
 // off, the top level's acceleration bounds keep every step within q̈_max·dt.
-TEST(SimCli, HqpRunsTheContactScenariosWithoutCollisionOrJump) {
+TEST(SimCli, HqpRunsEveryScenarioWithoutCollisionOrJump) {
   for (const std::string robot : {"humanoid", "jvrc1"}) {
-    for (const std::string name : {"ball_obstacle", "two_contacts"}) {
+    for (const std::string name :
+         {"distance_head_gripper", "ball_obstacle", "arm_leg", "two_contacts",
+          "two_contacts_scalar", "walk", "fault_resume", "grasp_walk"}) {
       SCOPED_TRACE(robot + " " + name);
       const Sim s = runSim("--config " + deployment(robot) + " --scenario " + scenario(name) +
                            " --solver hqp");
-      ASSERT_EQ(s.exit_code, 0) << s.output;
+      // grasp_walk does not succeed with either solver yet (issue 6); it must not collide.
+      ASSERT_EQ(s.exit_code, name == "grasp_walk" ? 1 : 0) << s.output;
       EXPECT_EQ(s.summary["solver"]["name"], "hqp");
       EXPECT_EQ(s.summary["collisions"].get<int>(), 0);
       EXPECT_EQ(s.summary["limited_steps"].get<int>(), 0);
       EXPECT_EQ(s.summary["solver"]["cap_reached"].get<int>(), 0);
       EXPECT_LE(s.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
-      EXPECT_GT(s.summary["solver"]["active_constraints"]["max"].get<double>(), 0);
+      if (name == "ball_obstacle" || name == "two_contacts") {
+        EXPECT_GT(s.summary["solver"]["active_constraints"]["max"].get<double>(), 0);
+      }
     }
   }
   const auto bad = testing::runCommand(
