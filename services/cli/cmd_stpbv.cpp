@@ -13,6 +13,7 @@
 
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,10 @@
 namespace clearance::cli {
 namespace {
 
-/// Tessellation level of the volume estimate (levels 3 and 4 are meshed) and of the OBJ file.
+/// Tessellation level of the OBJ file, and the most the volume estimate uses (levels 3 and 4
+/// are meshed); large bodies get a coarser level within kVolumePointBudget support points.
 constexpr int kVolumeSubdivisions = 3;
+constexpr std::size_t kVolumePointBudget = 300000;
 
 std::vector<Eigen::Vector3d> pointsFromUrdf(const Args& args) {
   model::LoadOptions options;
@@ -87,12 +90,19 @@ int runStpBv(const std::vector<std::string>& argv) {
     geometry::writeObj(geometry::tessellateStpBv(stpbv, kVolumeSubdivisions + 1), *mesh);
 
   const double hull_volume = geometry::computeConvexHull(points).volume;
-  // The estimate meshes the volume at two resolutions: most of the time on bodies of thousands
-  // of hull vertices (a 2000-point sphere took more than 60 s). --no-volume skips it.
+  // The estimate meshes the volume at two resolutions, within a point budget: at level 3 for
+  // every body, a 5000-vertex one took 92 s (6·10⁶ support points); its patches are small enough
+  // for level 1, where it takes under a second and states an error of about 1e-5 of the volume.
+  // --no-volume skips it.
   const bool with_volume = !args.flag("no-volume");
-  const geometry::VolumeEstimate volume =
-      with_volume ? geometry::estimateStpBvVolume(stpbv, kVolumeSubdivisions)
-                  : geometry::VolumeEstimate{};
+  const int volume_level =
+      geometry::volumeSubdivisions(stpbv, kVolumePointBudget, kVolumeSubdivisions);
+  const std::optional<geometry::VolumeEstimate> integrated =
+      with_volume ? geometry::integrateStpBvVolume(stpbv) : std::nullopt;
+  const geometry::VolumeEstimate volume = !with_volume ? geometry::VolumeEstimate{}
+                                          : integrated
+                                              ? *integrated
+                                              : geometry::estimateStpBvVolume(stpbv, volume_level);
   nlohmann::json result;
   result["source"] = source;
   result["out"] = out;
@@ -111,6 +121,11 @@ int runStpBv(const std::vector<std::string>& argv) {
   result["volume"] = with_volume ? nlohmann::json(volume.volume) : nlohmann::json(nullptr);
   result["volume_error"] =
       with_volume ? nlohmann::json(volume.error_estimate) : nlohmann::json(nullptr);
+  result["volume_method"] = !with_volume ? nlohmann::json(nullptr)
+                            : integrated ? nlohmann::json("patches")
+                                         : nlohmann::json("mesh");
+  result["volume_subdivisions"] =
+      with_volume && !integrated ? nlohmann::json(volume_level) : nlohmann::json(nullptr);
   result["volume_increase"] = with_volume && hull_volume > 0.0
                                   ? nlohmann::json(volume.volume / hull_volume - 1.0)
                                   : nlohmann::json(nullptr);

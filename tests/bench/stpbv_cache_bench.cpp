@@ -16,6 +16,7 @@
 #include "clearance/geometry/sch_io.hpp"
 #include "clearance/geometry/stpbv_binary.hpp"
 #include "clearance/geometry/stpbv_builder.hpp"
+#include "clearance/geometry/stpbv_mesh.hpp"
 
 namespace cg = clearance::geometry;
 using Clock = std::chrono::steady_clock;
@@ -56,14 +57,19 @@ int main() {
   const std::string dir =
       (std::filesystem::temp_directory_path() / "clearance-stpbv-cache-bench").string();
   std::filesystem::create_directories(dir);
-  std::printf("%8s %9s %9s %12s %14s %13s %7s %10s\n", "points", "patches", "build s",
-              "text read s", "binary read s", "(of it parse)", "ratio", "binary KB");
-  double worst_ratio = 1e300;
+  std::printf("%8s %9s %9s %9s %12s %14s %13s %7s %10s\n", "points", "patches", "build s",
+              "volume s", "text read s", "binary read s", "(of it parse)", "ratio", "binary KB");
+  double worst_ratio = 1e300, build_and_volume_5000 = 0.0;
   for (int n : {500, 2000, 5000}) {
     const auto points = ellipsoid(n, 7);
     const auto b0 = Clock::now();
     const cg::StpBv built = cg::buildStpBv(points, {0.005, 1.0, true});
     const double build = seconds(b0, Clock::now());
+    const auto v0 = Clock::now();
+    const auto volume = cg::integrateStpBvVolume(built);
+    const double volume_s = seconds(v0, Clock::now());
+    if (!volume) std::printf("(the patch integral refused the %d-point body)\n", n);
+    if (n == 5000) build_and_volume_5000 = build + volume_s;
     const std::string text = dir + "/body.txt", binary = dir + "/body.stpbv";
     cg::writeStpBvText(built, text);
     cg::writeStpBvBinary(built.description(), binary);
@@ -72,12 +78,14 @@ int main() {
     const double t_parse = median([&] { const auto d = cg::readStpBvBinary(binary); });
     const double ratio = t_text / t_binary;
     worst_ratio = std::min(worst_ratio, ratio);
-    std::printf("%8d %9d %9.3f %12.5f %14.5f %13.5f %6.1fx %10.0f\n", n, built.patchCount(), build,
-                t_text, t_binary, t_parse, ratio,
+    std::printf("%8d %9d %9.3f %9.3f %12.5f %14.5f %13.5f %6.1fx %10.0f\n", n, built.patchCount(),
+                build, volume_s, t_text, t_binary, t_parse, ratio,
                 static_cast<double>(std::filesystem::file_size(binary)) / 1024.0);
   }
   std::printf("target: binary cache read >= 20x faster than the text one: %s (worst %.1fx)\n",
               worst_ratio >= 20 ? "met" : "NOT met", worst_ratio);
+  std::printf("target: build and volume of the 5000-vertex body <= 2 s: %s (%.2f s)\n",
+              build_and_volume_5000 <= 2.0 ? "met" : "NOT met", build_and_volume_5000);
   std::filesystem::remove_all(dir);
   return 0;
 }

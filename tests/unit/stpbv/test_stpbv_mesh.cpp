@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 #include "clearance/geometry/error.hpp"
 #include "clearance/geometry/stpbv_builder.hpp"
@@ -61,4 +62,48 @@ TEST(StpBvMesh, ObjFileHasTheMesh) {
   EXPECT_EQ(f, mesh.triangles.size());
   std::filesystem::remove_all(dir);
   EXPECT_THROW(cg::tessellateStpBv(stpbv, -1), cg::GeometryError);
+}
+
+// The patch integral against the mesh estimate (Richardson over the inscribed meshes at levels
+// 3 and 4) on a box, a tetrahedron and random ellipsoid point clouds: the same volume within the
+// mesh's stated error, and the box between its Steiner bounds. A single point has no faces:
+// nullopt, the mesh estimate's case.
+TEST(StpBvVolume, PatchIntegralAgreesWithTheMeshEstimate) {
+  std::vector<std::vector<Eigen::Vector3d>> bodies;
+  std::vector<Eigen::Vector3d> box;
+  for (int i = 0; i < 8; ++i)
+    box.emplace_back(i & 1 ? 0.1 : -0.1, i & 2 ? 0.05 : -0.05, i & 4 ? 0.025 : -0.025);
+  bodies.push_back(box);
+  bodies.push_back({{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}});
+  std::srand(7);
+  for (int n : {30, 100}) {
+    std::vector<Eigen::Vector3d> cloud;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d v = Eigen::Vector3d::Random().normalized();
+      cloud.emplace_back(0.06 * v.x() + 0.1, 0.03 * v.y(), 0.09 * v.z() - 0.2);
+    }
+    bodies.push_back(cloud);
+  }
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    SCOPED_TRACE("body " + std::to_string(b));
+    const cg::StpBv stpbv = cg::buildStpBv(bodies[b], {0.005, 1.0, true});
+    const auto integrated = cg::integrateStpBvVolume(stpbv);
+    ASSERT_TRUE(integrated.has_value());
+    const cg::VolumeEstimate mesh = cg::estimateStpBvVolume(stpbv, 3);
+    EXPECT_NEAR(integrated->volume, mesh.volume, 3.0 * mesh.error_estimate + 1e-9 * mesh.volume);
+    EXPECT_GT(integrated->volume, mesh.lower_bound);  // the mesh is inscribed
+    EXPECT_LT(integrated->error_estimate, 1e-7 * integrated->volume);
+    std::cout << "volume " << integrated->volume << " +- " << integrated->error_estimate
+              << " (mesh " << mesh.volume << " +- " << mesh.error_estimate << ")\n";
+  }
+  const double a = 0.2, bb = 0.1, c = 0.05, r = 0.005;
+  const cg::StpBv stpbv = cg::buildStpBv(bodies[0], {r, 1.0, true});
+  const double box_volume = cg::integrateStpBvVolume(stpbv)->volume;
+  const auto steiner = [&](double e) {
+    return a * bb * c + 2 * (a * bb + bb * c + c * a) * e + M_PI * (a + bb + c) * e * e +
+           4.0 / 3.0 * M_PI * e * e * e;
+  };
+  EXPECT_GT(box_volume, steiner(r));
+  EXPECT_LT(box_volume, steiner(r + stpbv.largestSagitta()));
+  EXPECT_FALSE(cg::integrateStpBvVolume(cg::buildStpBv({{0.1, 0.2, 0.3}}, {r, 1.0, true})));
 }
