@@ -2,6 +2,7 @@
 //
 //   clearance stpbv (--urdf FILE [--package-path NAME=DIR]... --link LINK | --hull FILE |
 //                    --points FILE) --r R1 --R R2 --out FILE.txt [--mesh FILE.obj] [--no-volume]
+//                   [--simplify-error E [--simplify-vertices N]]
 //                   [--json]
 //
 // --urdf: the link's collision points in the link frame; --hull: a qhull `.otp` or `-ch.txt`
@@ -21,6 +22,7 @@
 #include "clearance/geometry/sch_io.hpp"
 #include "clearance/geometry/stpbv_builder.hpp"
 #include "clearance/geometry/stpbv_mesh.hpp"
+#include "clearance/geometry/stpbv_simplify.hpp"
 #include "cli.hpp"
 
 #include <clearance/model/urdf_loader.hpp>
@@ -59,7 +61,8 @@ std::vector<Eigen::Vector3d> pointsFromUrdf(const Args& args) {
 
 int runStpBv(const std::vector<std::string>& argv) {
   const Args args(argv, {"json", "no-volume"},
-                  {"urdf", "package-path", "link", "hull", "points", "r", "R", "out", "mesh"});
+                  {"urdf", "package-path", "link", "hull", "points", "r", "R", "out", "mesh",
+                   "simplify-error", "simplify-vertices"});
   const int sources =
       (args.get("urdf") ? 1 : 0) + (args.get("hull") ? 1 : 0) + (args.get("points") ? 1 : 0);
   if (sources != 1) throw UsageError("give exactly one of --urdf (with --link), --hull, --points");
@@ -83,7 +86,27 @@ int runStpBv(const std::vector<std::string>& argv) {
   options.R = args.number("R");
   options.allow_larger_R = true;
   geometry::StpBvBuildReport report;
-  const geometry::StpBv stpbv = geometry::buildStpBv(points, options, &report);
+  const geometry::StpBv original = geometry::buildStpBv(points, options, &report);
+  // --simplify-error E [--simplify-vertices N]: the bounded simplification (stpbv_simplify.hpp);
+  // the file then holds the simplified body, and the JSON says what it cost.
+  std::optional<geometry::StpBv> reduced;
+  geometry::StpBvSimplifyReport simplify_report;
+  if (args.get("simplify-error")) {
+    geometry::StpBvSimplifyOptions simplify;
+    simplify.max_error = args.number("simplify-error");
+    if (!(simplify.max_error > 0))
+      throw UsageError("--simplify-error: expected a positive error in metres");
+    if (args.get("simplify-vertices")) {
+      const double n = args.number("simplify-vertices");
+      if (n != static_cast<int>(n) || n < 4)
+        throw UsageError("--simplify-vertices: expected a whole number >= 4");
+      simplify.max_vertices = static_cast<int>(n);
+    }
+    reduced = geometry::simplifyStpBv(points, options, simplify, &simplify_report);
+  } else if (args.get("simplify-vertices")) {
+    throw UsageError("--simplify-vertices goes with --simplify-error (the error bound wins)");
+  }
+  const geometry::StpBv& stpbv = reduced ? *reduced : original;
   const std::string out = args.require("out");
   geometry::writeStpBvText(stpbv, out);
   if (const auto mesh = args.get("mesh"))
@@ -104,6 +127,18 @@ int runStpBv(const std::vector<std::string>& argv) {
                                               ? *integrated
                                               : geometry::estimateStpBvVolume(stpbv, volume_level);
   nlohmann::json result;
+  if (reduced) {
+    const auto original_volume = geometry::integrateStpBvVolume(original);
+    result["simplified"] = {
+        {"hull_vertices", simplify_report.hull_vertices},
+        {"vertices", simplify_report.vertices},
+        {"max_vertices_met", simplify_report.max_vertices_met},
+        {"r_grown_by", simplify_report.grown_radius},
+        {"support_bound", simplify_report.bound},
+        {"volume_increase", original_volume && with_volume && volume.volume > 0
+                                ? nlohmann::json(volume.volume / original_volume->volume - 1.0)
+                                : nlohmann::json(nullptr)}};
+  }
   result["source"] = source;
   result["out"] = out;
   result["patches"] = {{"small", stpbv.smallSphereCount()},

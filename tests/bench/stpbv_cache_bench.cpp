@@ -17,6 +17,7 @@
 #include "clearance/geometry/stpbv_binary.hpp"
 #include "clearance/geometry/stpbv_builder.hpp"
 #include "clearance/geometry/stpbv_mesh.hpp"
+#include "clearance/geometry/stpbv_simplify.hpp"
 
 namespace cg = clearance::geometry;
 using Clock = std::chrono::steady_clock;
@@ -84,6 +85,19 @@ int main() {
   }
   std::printf("target: binary cache read >= 20x faster than the text one: %s (worst %.1fx)\n",
               worst_ratio >= 20 ? "met" : "NOT met", worst_ratio);
+  {
+    // Bounded simplification of the 5000-vertex body at max_error 2 mm.
+    const auto points = ellipsoid(5000, 7);
+    cg::StpBvSimplifyReport report;
+    const auto s0 = Clock::now();
+    cg::simplifyStpBv(points, {0.005, 1.0, true}, {0.002, 0}, &report);
+    const double simplify = seconds(s0, Clock::now());
+    std::printf(
+        "simplified (max_error 2 mm): %d -> %d vertices in %.2f s (%d rounds; target <= 1 s: "
+        "%s)\n",
+        report.hull_vertices, report.vertices, simplify, report.rounds,
+        simplify <= 1.0 ? "met" : "NOT met");
+  }
   std::printf("target: build and volume of the 5000-vertex body <= 2 s: %s (%.2f s)\n",
               build_and_volume_5000 <= 2.0 ? "met" : "NOT met", build_and_volume_5000);
   std::filesystem::remove_all(dir);

@@ -542,6 +542,7 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
 
   double R = options.R;
   if (enclosing.radius >= kMaxEnclosingRadiusFraction * (R - options.r)) {
+    // (bigRadiusFor mirrors this choice)
     const double enlarged = options.r + kEnlargedRhoFactor * enclosing.radius;
     const std::string why = "the smallest enclosing radius " + str(enclosing.radius) +
                             " m is at least " + str(kMaxEnclosingRadiusFraction) +
@@ -644,6 +645,13 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
 StpBv buildStpBv(const std::vector<Eigen::Vector3d>& points, const StpBvOptions& options,
                  StpBvBuildReport* report) {
   return StpBv(buildStpBvDescription(points, options, report));
+}
+
+double bigRadiusFor(double enclosing_radius, const StpBvOptions& options) {
+  return enclosing_radius >= kMaxEnclosingRadiusFraction * (options.R - options.r) &&
+                 options.allow_larger_R
+             ? options.r + kEnlargedRhoFactor * enclosing_radius
+             : options.R;
 }
 
 }  // namespace clearance::geometry

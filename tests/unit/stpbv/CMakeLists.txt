@@ -1,7 +1,7 @@
 # STP-BV: convex hulls, the ball-hull builder, the support walk, file formats, meshes.
 clearance_add_gtest(clearance_stpbv_tests
   SOURCES test_convex_hull.cpp test_stpbv_builder.cpp test_stpbv_reference.cpp test_sch_io.cpp
-          test_stpbv_mesh.cpp test_stpbv_binary.cpp
+          test_stpbv_mesh.cpp test_stpbv_binary.cpp test_stpbv_simplify.cpp
   LIBS clearance_geometry)
 clearance_add_gtest(clearance_stpbv_alloc_tests
   SOURCES test_stpbv_alloc.cpp

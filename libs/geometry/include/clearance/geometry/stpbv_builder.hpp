@@ -79,4 +79,8 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
 StpBv buildStpBv(const std::vector<Eigen::Vector3d>& points, const StpBvOptions& options,
                  StpBvBuildReport* report = nullptr);
 
+/// The R buildStpBv uses for a body of this smallest enclosing radius (options.R, or the
+/// enlarged one when the body is too large for it and options.allow_larger_R).
+double bigRadiusFor(double enclosing_radius, const StpBvOptions& options);
+
 }  // namespace clearance::geometry
