@@ -284,7 +284,7 @@ ObstacleConfig readObstacle(const YamlReader& in, const YAML::Node& node, int in
 void readProximity(const YamlReader& in, const YAML::Node& node, ProximityConfig& out) {
   in.onlyKeys(node, "proximity",
               {"volumes", "radii", "overrides", "activation_distance", "monitoring_distance",
-               "cache", "pairs", "obstacles", "max_obstacles"});
+               "cache", "pairs", "obstacles", "max_obstacles", "simplify"});
   if (const auto v = node["volumes"]) {
     const std::string value = in.text(v, "proximity.volumes");
     if (value == "stpbv")
@@ -300,6 +300,33 @@ void readProximity(const YamlReader& in, const YAML::Node& node, ProximityConfig
     for (const auto& kv : o) {
       const std::string link = kv.first.as<std::string>();
       out.overrides[link] = readRadii(in, kv.second, "proximity.overrides." + link, out.radii);
+    }
+  }
+  if (const auto sn = node["simplify"]) {
+    const auto readSimplify = [&](const YAML::Node& n, const std::string& key,
+                                  ProximityConfig::Simplify base, bool with_links) {
+      if (with_links)
+        in.onlyKeys(n, key, {"max_error", "max_vertices", "links"});
+      else
+        in.onlyKeys(n, key, {"max_error", "max_vertices"});
+      if (n["max_error"]) base.max_error = in.nonNegative(n["max_error"], key + ".max_error");
+      if (n["max_vertices"])
+        base.max_vertices =
+            static_cast<int>(in.integer(n["max_vertices"], key + ".max_vertices", 4, 1000000));
+      if (base.max_vertices > 0 && !(base.max_error > 0))
+        in.fail(n, key, "max_vertices needs max_error (the error bound is what is guaranteed)");
+      return base;
+    };
+    out.simplify = readSimplify(sn, "proximity.simplify", out.simplify, true);
+    if (const auto links = sn["links"]) {
+      if (!links.IsMap())
+        in.fail(links, "proximity.simplify.links",
+                "expected a mapping LINK: {max_error, max_vertices}");
+      for (const auto& kv : links) {
+        const std::string link = kv.first.as<std::string>();
+        out.simplify_links[link] =
+            readSimplify(kv.second, "proximity.simplify.links." + link, out.simplify, false);
+      }
     }
   }
   if (const auto a = node["activation_distance"])

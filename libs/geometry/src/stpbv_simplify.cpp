@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "clearance/geometry/convex_hull.hpp"
@@ -82,9 +83,36 @@ StpBv simplifyStpBv(const std::vector<Eigen::Vector3d>& points, const StpBvOptio
   const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
   int rounds = 0;
   std::vector<std::pair<double, std::size_t>> outside;
+  // A subset can be degenerate where the whole set is not (co-spherical points of a mesh that
+  // the points between them kept apart): the points farthest from Q then join it, down to Q = P.
+  const auto growOnFailure = [&]() {
+    std::vector<std::pair<double, std::size_t>> rest;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (in_q[i]) continue;
+      double nearest = 1e300;
+      for (const auto& q : Q)
+        nearest = std::min(nearest, (P[i] - q).squaredNorm());
+      rest.emplace_back(nearest, i);
+    }
+    if (rest.empty()) return false;
+    std::sort(rest.begin(), rest.end(), std::greater<>());
+    const std::size_t join = std::max<std::size_t>(1, rest.size() / 4);
+    for (std::size_t k = 0; k < join; ++k) {
+      in_q[rest[k].second] = 1;
+      Q.push_back(P[rest[k].second]);
+    }
+    return true;
+  };
   while (true) {
     ++rounds;
-    const StpBv check = buildStpBv(Q, {e1, rho, false});
+    std::optional<StpBv> built;
+    try {
+      built.emplace(buildStpBv(Q, {e1, rho, false}));
+    } catch (const GeometryError&) {
+      if (!growOnFailure()) throw;
+      continue;
+    }
+    const StpBv& check = *built;
     outside.clear();
     DistanceCache cache;
     for (std::size_t i = 0; i < P.size(); ++i) {
@@ -103,7 +131,16 @@ StpBv simplifyStpBv(const std::vector<Eigen::Vector3d>& points, const StpBvOptio
       Q.push_back(P[outside[k].second]);
     }
   }
-  StpBv simplified = buildStpBv(Q, {options.r + e1, R, false});
+  std::optional<StpBv> result;
+  while (!result) {
+    try {
+      result.emplace(buildStpBv(Q, {options.r + e1, R, false}));
+    } catch (const GeometryError&) {
+      // Q grows, never shrinks: every point of P stays within e1 of the ball hull of Q.
+      if (!growOnFailure()) throw;
+    }
+  }
+  StpBv simplified = std::move(*result);
   if (report) {
     report->hull_vertices = static_cast<int>(P.size());
     report->vertices = static_cast<int>(Q.size());

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "clearance/geometry/stpbv_binary.hpp"
+#include "clearance/geometry/stpbv_simplify.hpp"
 #include "clearance/proximity/error.hpp"
 
 namespace clearance::proximity {
@@ -51,6 +52,15 @@ void writeCached(const geometry::StpBv& volume, const std::string& dir, const st
 
 }  // namespace
 
+std::string simplifyKey(double max_error, int max_vertices) {
+  Fnv1a f;
+  f.add(&max_error, sizeof max_error);
+  f.add(&max_vertices, sizeof max_vertices);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
+}
+
 std::string stpbvCacheKey(const std::vector<Eigen::Vector3d>& points, const Radii& radii) {
   Fnv1a f;
   f.add(kStpBvCacheVersion, std::strlen(kStpBvCacheVersion));
@@ -74,6 +84,10 @@ std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& r
     if (!links.count(link))
       throw ConfigError("proximity.overrides." + link +
                         ": no body of that name (links with collision geometry only)");
+  for (const auto& [link, simplify] : config.simplify_links)
+    if (!links.count(link))
+      throw ConfigError("proximity.simplify.links." + link +
+                        ": no body of that name (links with collision geometry only)");
 
   std::vector<CollisionBody> bodies;
   BodyBuildStats local;
@@ -83,12 +97,17 @@ std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& r
     body.link_index = geometry.link_index;
     const auto it = config.overrides.find(geometry.link);
     const Radii requested = it != config.overrides.end() ? it->second : config.radii;
+    const auto sit = config.simplify_links.find(geometry.link);
+    const ProximityConfig::Simplify simplify =
+        sit != config.simplify_links.end() ? sit->second : config.simplify;
+    const std::string key =
+        stpbvCacheKey(geometry.points, requested) +
+        (simplify.max_error > 0.0 ? "-s" + simplifyKey(simplify.max_error, simplify.max_vertices)
+                                  : "");
     const std::string file =
         config.cache_dir.empty()
             ? ""
-            : (fs::path(config.cache_dir) /
-               (geometry.link + "-" + stpbvCacheKey(geometry.points, requested) + ".stpbv"))
-                  .string();
+            : (fs::path(config.cache_dir) / (geometry.link + "-" + key + ".stpbv")).string();
     if (!file.empty()) body.volume = readCached(file);
     if (body.volume) {
       body.from_cache = true;
@@ -99,8 +118,19 @@ std::vector<CollisionBody> buildCollisionBodies(const model::RobotDescription& r
       options.R = requested.R;
       geometry::StpBvBuildReport report;
       try {
-        body.volume = std::make_shared<const geometry::StpBv>(
-            geometry::buildStpBv(geometry.points, options, &report));
+        if (simplify.max_error > 0.0) {
+          geometry::StpBvSimplifyReport reduced;
+          body.volume = std::make_shared<const geometry::StpBv>(geometry::simplifyStpBv(
+              geometry.points, options, {simplify.max_error, simplify.max_vertices}, &reduced));
+          report.note =
+              "simplified: " + std::to_string(reduced.hull_vertices) + " -> " +
+              std::to_string(reduced.vertices) + " vertices, support within " +
+              std::to_string(reduced.bound) + " m above the unsimplified body's" +
+              (reduced.max_vertices_met ? "" : " (more than max_vertices: max_error wins)");
+        } else {
+          body.volume = std::make_shared<const geometry::StpBv>(
+              geometry::buildStpBv(geometry.points, options, &report));
+        }
       } catch (const std::exception& e) {
         throw ConfigError("body '" + geometry.link + "': cannot build its STP-BV: " + e.what());
       }

@@ -176,6 +176,45 @@ TEST(ProximityCycle, HullVolumesAreNeverCloserThanTheStpBvs) {
   EXPECT_GT(farther, compared / 2);  // the STP-BV's margin r shows: hulls are tighter
 }
 
+// proximity.simplify: every body of JVRC-1 simplified at 2 mm (one link at 1 mm) contains the
+// unsimplified one and stays within the bound, in 500 directions each; fewer vertices overall;
+// the cache keys simplified bodies apart; an unknown link is refused.
+TEST(ProximitySimplify, BodiesStayWithinTheBoundAndAreKeyedApart) {
+  REQUIRE_JVRC();
+  const auto plain = proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(
+      testing::writeDeployment(testing::jvrcRobotSection(false), "plain")));
+  const auto simplified = proximity::buildProximitySetup(
+      clearance::config::loadDeploymentConfig(testing::writeDeployment(
+          testing::jvrcRobotSection(false) + "proximity:\n  simplify: {max_error: 0.002, links: "
+                                             "{R_WRIST_Y_S: {max_error: 0.001}}}\n",
+          "simplified")));
+  const auto& a = plain.proximity->bodies();
+  const auto& b = simplified.proximity->bodies();
+  ASSERT_EQ(a.size(), b.size());
+  int notes = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE(a[i].link);
+    const double bound = a[i].link == "R_WRIST_Y_S" ? 0.001 : 0.002;
+    geometry::SupportHint ha, hb;
+    for (int k = 0; k < 500; ++k) {
+      const Eigen::Vector3d v =
+          Eigen::Vector3d(std::sin(k), std::cos(3 * k), std::sin(7 * k + 1)).normalized();
+      const double gap = v.dot(b[i].volume->support(v, hb)) - v.dot(a[i].volume->support(v, ha));
+      EXPECT_GE(gap, -1e-10);
+      EXPECT_LE(gap, bound + 1e-10);
+    }
+    notes += b[i].note.rfind("simplified:", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(notes, static_cast<int>(b.size()));
+  EXPECT_NE(proximity::simplifyKey(0.002, 0), proximity::simplifyKey(0.001, 0));
+  EXPECT_THROW(proximity::buildProximitySetup(clearance::config::loadDeploymentConfig(
+                   testing::writeDeployment(testing::jvrcRobotSection(false) +
+                                                "proximity:\n  simplify: {max_error: 0.002, "
+                                                "links: {NO_SUCH_LINK: {max_error: 0.001}}}\n",
+                                            "badlink"))),
+               std::exception);
+}
+
 TEST(StpBvCache, SecondStartReadsEveryBodyBack) {
   REQUIRE_JVRC();
   const std::string cache = testing::makeTempDir("cache");

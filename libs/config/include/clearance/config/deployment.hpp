@@ -74,7 +74,15 @@ struct ProximityConfig {
   Volumes volumes = Volumes::StpBv;
   Radii radii;
   std::map<std::string, Radii> overrides;  ///< per link
-  double activation_distance = 0.01;       ///< α of eq. 14 (m), default for every pair
+  /// Bounded simplification of the bodies (geometry::simplifyStpBv): max_error > 0 turns it on;
+  /// max_vertices is a target that max_error wins over. `links` overrides both per link.
+  struct Simplify {
+    double max_error = 0.0;  ///< m; 0: off
+    int max_vertices = 0;    ///< 0: no target
+  };
+  Simplify simplify;
+  std::map<std::string, Simplify> simplify_links;
+  double activation_distance = 0.01;  ///< α of eq. 14 (m), default for every pair
   /// Pairs whose broad-phase lower bound exceeds this (m) are culled: reported far, no GJK.
   double monitoring_distance = 0.10;
   std::string cache_dir;  ///< STP-BV cache folder (absolute); empty disables the cache

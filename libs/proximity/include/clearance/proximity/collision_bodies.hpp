@@ -23,7 +23,7 @@ struct CollisionBody {
   /// What the distance queries use, in the link frame: `volume`, or the hull of the link's
   /// points when proximity.volumes is hull.
   std::shared_ptr<const geometry::ConvexShape> shape;
-  geometry::BoundingSphere bound;                 ///< link frame, margin included
+  geometry::BoundingSphere bound;  ///< link frame, margin included
   bool from_cache = false;
   std::string note;  ///< what the builder reported (R enlarged, dropped vertices, ...)
 };
@@ -41,6 +41,8 @@ inline constexpr const char* kStpBvCacheVersion = "clearance-stpbv-2";
 /// The cache key of a body: a 64-bit FNV-1a hash of the points' bytes, the radii and
 /// kStpBvCacheVersion, as 16 hex digits.
 std::string stpbvCacheKey(const std::vector<Eigen::Vector3d>& points, const Radii& radii);
+/// The cache-key suffix of a simplified body (its max_error and max_vertices), 16 hex digits.
+std::string simplifyKey(double max_error, int max_vertices);
 
 /// Builds (or reads from `config.cache_dir`) the STP-BV of every body of `robot`, with the global
 /// radii and per-link overrides of `config`. Throws ConfigError when an override names a link
