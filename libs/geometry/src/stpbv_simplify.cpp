@@ -15,6 +15,8 @@ namespace {
 
 /// Points of the seed, by farthest-point sampling.
 constexpr int kSeedVertices = 16;
+/// ... or one point in this many, whichever is more: fewer rounds on large bodies.
+constexpr int kSeedShare = 8;
 /// The share of the outside points (farthest first) that join Q each round.
 constexpr double kJoinShare = 0.25;
 /// A point counts as inside when its signed distance to the check body is at most this (m):
@@ -66,7 +68,9 @@ StpBv simplifyStpBv(const std::vector<Eigen::Vector3d>& points, const StpBvOptio
   std::size_t next = 0;
   for (std::size_t i = 0; i < P.size(); ++i)
     if ((P[i] - enclosing.center).norm() > (P[next] - enclosing.center).norm()) next = i;
-  const int seed = std::min<int>(kSeedVertices, static_cast<int>(P.size()));
+  const int seed =
+      std::min<int>(std::max<int>(kSeedVertices, static_cast<int>(P.size()) / kSeedShare),
+                    static_cast<int>(P.size()));
   for (int k = 0; k < seed; ++k) {
     in_q[next] = 1;
     Q.push_back(P[next]);
