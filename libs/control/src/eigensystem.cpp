@@ -33,4 +33,15 @@ void Eigensystem::compute(const Eigen::MatrixXd& gram) noexcept {
   vectors.noalias() = Q * solver.eigenvectors();
 }
 
+void reserveGramWorkspaces(int max_size, std::vector<Eigen::MatrixXd>& gram,
+                           std::vector<Eigensystem>& eigen) {
+  gram.resize(static_cast<std::size_t>(max_size) + 1);
+  eigen.clear();
+  eigen.reserve(static_cast<std::size_t>(max_size) + 1);
+  for (int m = 0; m <= max_size; ++m) {
+    gram[static_cast<std::size_t>(m)] = Eigen::MatrixXd::Zero(m, m);
+    eigen.emplace_back(m);
+  }
+}
+
 }  // namespace clearance::control

@@ -65,13 +65,7 @@ HqpSolver::HqpSolver(int max_levels, int max_rows, int nv, HqpSettings settings)
             std::vector<unsigned char>(static_cast<std::size_t>(max_rows), kFree)),
       warm_rows_(static_cast<std::size_t>(max_levels), -1),
       P_(Eigen::MatrixXd::Identity(nv, nv)) {
-  const int sizes = std::max(max_rows, nv);
-  gram_.resize(static_cast<std::size_t>(sizes) + 1);
-  eigen_.reserve(static_cast<std::size_t>(sizes) + 1);
-  for (int m = 0; m <= sizes; ++m) {
-    gram_[static_cast<std::size_t>(m)] = Eigen::MatrixXd::Zero(m, m);
-    eigen_.emplace_back(m);
-  }
+  reserveGramWorkspaces(std::max(max_rows, nv), gram_, eigen_);
 }
 
 void HqpSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
@@ -460,6 +454,40 @@ void HqpSolver::multipliers() noexcept {
   }
 }
 
+void HqpSolver::dampedInverse(const Eigen::VectorXd& values, Eigen::Ref<Eigen::VectorXd> y,
+                              double goal_damping, std::size_t index,
+                              SolveReport& report) const noexcept {
+  // y_k /= σ_k² + ε_k² over the Gram's eigenvalues σ², with the projection solver's variable
+  // damping below its threshold and the level's step damping below goal_damping; structural
+  // zeros (below the rank tolerance) give 0.
+  const DampingSettings& d = settings_.damping;
+  const double t = d.threshold, g = goal_damping;
+  const auto n = y.size();
+  const double largest = std::max(values[n - 1], 0.0);
+  const double zero = d.rank_tolerance * d.rank_tolerance * std::max(largest, 1.0);
+  double min_sigma = 0.0;
+  int rank = 0;
+  bool damped = false;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double s2 = std::max(values[k], 0.0);
+    if (s2 <= zero) {
+      y[k] = 0.0;
+      continue;
+    }
+    const double sigma = std::sqrt(s2);
+    ++rank;
+    if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
+    double eps2 = 0.0;
+    if (sigma < t) eps2 = d.damping * d.damping * (1.0 - s2 / (t * t));
+    if (sigma < g) eps2 = std::max(eps2, g * g * (1.0 - s2 / (g * g)));
+    damped = damped || eps2 > 0.0;
+    y[k] /= s2 + eps2;
+  }
+  report.min_singular[index] = min_sigma;
+  report.rank[index] = rank;
+  report.damped[index] = report.damped[index] || damped;
+}
+
 void HqpSolver::leastSquaresStep(int m, const LevelStack::Level* level, int level_index,
                                  SolveReport& report) noexcept {
   if (nv_ - basis_ < m) {
@@ -484,32 +512,7 @@ void HqpSolver::leastSquaresStep(int m, const LevelStack::Level* level, int leve
   eig.compute(G);
   auto y = y_.head(m);
   y.noalias() = eig.vectors.transpose() * res;
-  const DampingSettings& d = settings_.damping;
-  const double t = d.threshold, g = level->goal_damping;
-  const double largest = std::max(eig.values[m - 1], 0.0);
-  const double zero = d.rank_tolerance * d.rank_tolerance * std::max(largest, 1.0);
-  const auto index = static_cast<std::size_t>(level_index);
-  double min_sigma = 0.0;
-  int rank = 0;
-  bool damped = false;
-  for (int k = 0; k < m; ++k) {
-    const double s2 = std::max(eig.values[k], 0.0);
-    if (s2 <= zero) {
-      y[k] = 0.0;
-      continue;
-    }
-    const double sigma = std::sqrt(s2);
-    ++rank;
-    if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
-    double eps2 = 0.0;
-    if (sigma < t) eps2 = d.damping * d.damping * (1.0 - s2 / (t * t));
-    if (sigma < g) eps2 = std::max(eps2, g * g * (1.0 - s2 / (g * g)));
-    damped = damped || eps2 > 0.0;
-    y[k] /= s2 + eps2;
-  }
-  report.min_singular[index] = min_sigma;
-  report.rank[index] = rank;
-  report.damped[index] = report.damped[index] || damped;
+  dampedInverse(eig.values, y, level->goal_damping, static_cast<std::size_t>(level_index), report);
   auto u = residual_.head(m);  // res is no longer needed
   u.noalias() = eig.vectors * y;
   p_.noalias() = A.transpose() * u;
@@ -563,32 +566,8 @@ void HqpSolver::leastSquaresStepInBasis(int m, int k, const LevelStack::Level* l
   z.noalias() = B.transpose() * res;
   auto y = y_.head(k);
   y.noalias() = eig.vectors.transpose() * z;
-  const DampingSettings& d = settings_.damping;
-  const double t = d.threshold, g = level->goal_damping;
-  const double largest = std::max(eig.values[k - 1], 0.0);
-  const double zero = d.rank_tolerance * d.rank_tolerance * std::max(largest, 1.0);
-  const auto index = static_cast<std::size_t>(level_index);
-  double min_sigma = 0.0;
-  int rank = 0;
-  bool damped = false;
-  for (int c = 0; c < k; ++c) {
-    const double s2 = std::max(eig.values[c], 0.0);
-    if (s2 <= zero) {
-      y[c] = 0.0;
-      continue;
-    }
-    const double sigma = std::sqrt(s2);
-    ++rank;
-    if (min_sigma == 0.0 || sigma < min_sigma) min_sigma = sigma;
-    double eps2 = 0.0;
-    if (sigma < t) eps2 = d.damping * d.damping * (1.0 - s2 / (t * t));
-    if (sigma < g) eps2 = std::max(eps2, g * g * (1.0 - s2 / (g * g)));
-    damped = damped || eps2 > 0.0;
-    y[c] /= s2 + eps2;  // y = Vᵀ Bᵀ res: σ times the m-route's Uᵀ res, so 1/(σ² + ε²) gives σ f
-  }
-  report.min_singular[index] = min_sigma;
-  report.rank[index] = rank;
-  report.damped[index] = report.damped[index] || damped;
+  // y = Vᵀ Bᵀ res is σ times the m-route's Uᵀ res, so the same 1/(σ² + ε²) gives σ f.
+  dampedInverse(eig.values, y, level->goal_damping, static_cast<std::size_t>(level_index), report);
   z.noalias() = eig.vectors * y;
   p_.noalias() = Z * z;
 }

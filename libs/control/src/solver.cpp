@@ -34,12 +34,7 @@ ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping
       householder_(nv),
       basis_z_(nv),
       basis_w_(nv) {
-  gram_.resize(static_cast<std::size_t>(max_rows) + 1);
-  eigen_.reserve(static_cast<std::size_t>(max_rows) + 1);
-  for (int m = 0; m <= max_rows; ++m) {
-    gram_[static_cast<std::size_t>(m)] = Eigen::MatrixXd::Zero(m, m);
-    eigen_.emplace_back(m);
-  }
+  reserveGramWorkspaces(max_rows, gram_, eigen_);
 }
 
 void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,

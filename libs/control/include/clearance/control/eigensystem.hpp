@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <vector>
 
 namespace clearance::control {
 
@@ -20,5 +21,10 @@ struct Eigensystem {
   Eigen::VectorXd values;   ///< ascending
   Eigen::MatrixXd vectors;  ///< columns, orthonormal
 };
+
+/// Gram matrices and eigensystems of every size 0..max_size (indexed by size), so that a
+/// solver's cycle finds the one of each size it meets already allocated.
+void reserveGramWorkspaces(int max_size, std::vector<Eigen::MatrixXd>& gram,
+                           std::vector<Eigensystem>& eigen);
 
 }  // namespace clearance::control

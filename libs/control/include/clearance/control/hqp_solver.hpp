@@ -81,6 +81,10 @@ class HqpSolver final : public StackSolver {
   /// k dimensions are fewer than the m objective rows (the k x k Gram replaces the m x m one).
   void leastSquaresStepInBasis(int m, int k, const LevelStack::Level* level, int level_index,
                                SolveReport& report) noexcept;
+  /// The damped inverse of a level's Gram spectrum applied to y (y_k /= σ_k² + ε_k²); fills
+  /// the level's min σ, rank and damped flag.
+  void dampedInverse(const Eigen::VectorXd& values, Eigen::Ref<Eigen::VectorXd> y,
+                     double goal_damping, std::size_t index, SolveReport& report) const noexcept;
   /// Lagrange multipliers of the working set's independent rows for the gradient `grad_`.
   void multipliers() noexcept;
   /// Appends level rows to the hard constraints once the level is solved.
