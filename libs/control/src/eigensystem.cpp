@@ -1,5 +1,7 @@
 #include "clearance/control/eigensystem.hpp"
 
+#include <Eigen/Householder>
+
 #include <algorithm>
 
 namespace clearance::control {
@@ -31,6 +33,26 @@ void Eigensystem::compute(const Eigen::MatrixXd& gram) noexcept {
   tridiagonal.matrixQ().evalTo(Q, workspace);
   values = solver.eigenvalues();
   vectors.noalias() = Q * solver.eigenvectors();
+}
+
+void orthonormalComplement(const Eigen::Ref<const Eigen::MatrixXd>& U, Eigen::MatrixXd& H,
+                           Eigen::VectorXd& tau, Eigen::VectorXd& work, Eigen::MatrixXd& Z) {
+  const auto nv = U.rows(), r = U.cols(), k = nv - r;
+  auto h = H.leftCols(r);
+  h = U;
+  for (Eigen::Index j = 0; j < r; ++j) {
+    double beta = 0.0;
+    h.col(j).tail(nv - j).makeHouseholderInPlace(tau[j], beta);
+    h(j, j) = beta;
+    if (j + 1 < r)
+      h.bottomRightCorner(nv - j, r - j - 1)
+          .applyHouseholderOnTheLeft(h.col(j).tail(nv - j - 1), tau[j], work.data());
+  }
+  auto z = Z.leftCols(k);
+  z.setZero();
+  z.bottomRows(k).setIdentity();
+  for (Eigen::Index j = r - 1; j >= 0; --j)
+    z.bottomRows(nv - j).applyHouseholderOnTheLeft(h.col(j).tail(nv - j - 1), tau[j], work.data());
 }
 
 void reserveGramWorkspaces(int max_size, std::vector<Eigen::MatrixXd>& gram,

@@ -537,22 +537,7 @@ void HqpSolver::leastSquaresStepInBasis(int m, int k, const LevelStack::Level* l
   } else if (r == 0) {
     Z.setIdentity();
   } else {
-    // Householder QR of U (nv x r): Z = the last k columns of its orthogonal factor.
-    auto H = H_.leftCols(r);
-    H = U_.leftCols(r);
-    for (int j = 0; j < r; ++j) {
-      double beta = 0.0;
-      H.col(j).tail(nv_ - j).makeHouseholderInPlace(tau_[j], beta);
-      H(j, j) = beta;
-      if (j + 1 < r)
-        H.bottomRightCorner(nv_ - j, r - j - 1)
-            .applyHouseholderOnTheLeft(H.col(j).tail(nv_ - j - 1), tau_[j], householder_.data());
-    }
-    Z.setZero();
-    Z.bottomRows(k).setIdentity();
-    for (int j = r - 1; j >= 0; --j)
-      Z.bottomRows(nv_ - j).applyHouseholderOnTheLeft(H.col(j).tail(nv_ - j - 1), tau_[j],
-                                                      householder_.data());
+    orthonormalComplement(U_.leftCols(r), H_, tau_, householder_, Z_);
   }
   z_valid_ = true;
   z_cols_ = k;

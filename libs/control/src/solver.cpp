@@ -181,22 +181,8 @@ void ProjectionSolver::solveInNullSpaceBasis(const LevelStack::Level& level, Sol
   const int m = level.rows;
   // Householder QR of R (nv x r): Q = H_0 ⋯ H_{r-1}, and Z = Q's last k columns, the orthonormal
   // complement of R's columns, i.e. of the directions the levels above took (P = Z Zᵀ).
-  auto H = H_.leftCols(r);
-  H = R_.leftCols(r);  // R_ stays intact for nullSpaceProjector()
-  for (int j = 0; j < r; ++j) {
-    double beta = 0.0;
-    H.col(j).tail(nv - j).makeHouseholderInPlace(tau_[j], beta);
-    H(j, j) = beta;
-    if (j + 1 < r)
-      H.bottomRightCorner(nv - j, r - j - 1)
-          .applyHouseholderOnTheLeft(H.col(j).tail(nv - j - 1), tau_[j], householder_.data());
-  }
+  orthonormalComplement(R_.leftCols(r), H_, tau_, householder_, Z_);  // R_ stays intact
   auto Z = Z_.leftCols(k);
-  Z.setZero();
-  Z.bottomRows(k).setIdentity();
-  for (int j = r - 1; j >= 0; --j)
-    Z.bottomRows(nv - j).applyHouseholderOnTheLeft(H.col(j).tail(nv - j - 1), tau_[j],
-                                                   householder_.data());
   // (J Z)⁺ from the k x k Gram (J Z)ᵀ(J Z) = V Σ² Vᵀ: (J Z)⁺ res = V f(Σ) Vᵀ (J Z)ᵀ res, with the
   // level's damping, rank tolerance and trust radius applied to the same singular values as the
   // m x m route (those of J P = (J Z) Zᵀ).

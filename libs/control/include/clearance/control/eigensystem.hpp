@@ -22,6 +22,12 @@ struct Eigensystem {
   Eigen::MatrixXd vectors;  ///< columns, orthonormal
 };
 
+/// Z (nv x (nv − r), written into the first nv − r columns of `Z`): an orthonormal basis of the
+/// complement of the r orthonormal columns of `U`, as the last columns of the orthogonal factor
+/// of U's Householder QR. `H` (nv x ≥ r), `tau` and `work` (nv) are workspaces. No allocation.
+void orthonormalComplement(const Eigen::Ref<const Eigen::MatrixXd>& U, Eigen::MatrixXd& H,
+                           Eigen::VectorXd& tau, Eigen::VectorXd& work, Eigen::MatrixXd& Z);
+
 /// Gram matrices and eigensystems of every size 0..max_size (indexed by size), so that a
 /// solver's cycle finds the one of each size it meets already allocated.
 void reserveGramWorkspaces(int max_size, std::vector<Eigen::MatrixXd>& gram,
