@@ -38,8 +38,6 @@ constexpr double kPolygonCollinearTolerance = 1e-12;
 /// A member of the current face that would stop the rotation after a turn of at most this many
 /// co-sphericity tolerances (radians) is part of the current face, not of the next one.
 constexpr double kSameFaceTurnFactor = 100.0;
-/// Relative margin of the cheap 'still inside at the best angle' test of rotateAboutEdge.
-constexpr double kInsideMargin = 1e-12;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -235,46 +233,22 @@ class BallHullWrapper {
     // |t - phi| <= alpha with phi = atan2(y, x), cos alpha = k_q / hypot(x, y). It leaves at
     // t = phi + alpha.
     double best = 2.0 * kPi + 1.0;
-    // The ball's inside set of q is the arc |t − phi| <= alpha, its outside set the arc around
-    // phi + π, the direction −(x, y). A point inside at t = 0 and at the best angle b found so
-    // far leaves before b only if its outside arc lies within (0, b), i.e. if −(x, y) points
-    // into that sector: dot and cross products tell, without the transcendental functions that
-    // made the build cost quadratic (3.6 s for 5000 points). Near-ties go to the exact test.
-    bool have_best = false;
-    double cos_best = 1.0, sin_best = 0.0;
     for (std::size_t q = 0; q < p_.size(); ++q) {
       const int qi = static_cast<int>(q);
       if (qi == u || qi == v) continue;
+      const bool member = std::find(excluded.begin(), excluded.end(), qi) != excluded.end();
       const Eigen::Vector3d d = p_[q] - mid;
       const double x = d.dot(e1);
       const double y = d.dot(e2);
-      const double k = (d.squaredNorm() + circle * circle - rho_ * rho_) / (2.0 * circle);
-      if (have_best) {
-        const double margin = k + kInsideMargin * (std::abs(x) + std::abs(y));
-        const bool inside_at_start = x >= margin;
-        const bool inside_at_best = x * cos_best + y * sin_best >= margin;
-        // −(x, y) in the sector (0, b): for b <= π, on the e2 side of e1 and short of b; for
-        // b > π, anywhere but the sector (b, 2π).
-        const double wx = -x, wy = -y;
-        const double past_best = cos_best * wy - sin_best * wx;  // cross(b, w)
-        const bool in_sector =
-            best <= kPi ? (wy > 0.0 && past_best < 0.0) : !(past_best > 0.0 && wy < 0.0);
-        if (inside_at_start && inside_at_best && !in_sector) continue;
-      }
       const double s = std::hypot(x, y);
+      const double k = (d.squaredNorm() + circle * circle - rho_ * rho_) / (2.0 * circle);
       if (k <= -s) continue;  // inside for every angle (e.g. on the segment [u, v])
       const double alpha = std::acos(std::clamp(k / s, -1.0, 1.0));
       const double leave = std::max(0.0, std::atan2(y, x) + alpha);
       // A member of the current face leaves at 2 alpha > 0 (it is on the inner side of the edge);
       // a turn within the co-sphericity tolerance would only find the current face again.
-      const bool member = std::find(excluded.begin(), excluded.end(), qi) != excluded.end();
       if (member && leave <= kSameFaceTurnFactor * tolerance_) continue;
-      if (leave < best) {
-        best = leave;
-        have_best = true;
-        cos_best = std::cos(best);
-        sin_best = std::sin(best);
-      }
+      best = std::min(best, leave);
     }
     if (best > 2.0 * kPi)
       throw GeometryError("buildStpBv: internal error, the ball rotating about edge (" +
