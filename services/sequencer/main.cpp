@@ -180,18 +180,19 @@ int run(const ct::ServiceArgs& args) {
   for (const auto& o : deployment.proximity.obstacles)
     publishObstacle(o);
   ct::announceReady("sequencer");
-  int world_readers = world_out.matched();
+  int world_readers = world_out.matchedTotal();
   while (!ct::stopRequested()) {
     // A reader that joins (a restarted proximity) should get the world from this writer's
-    // transient-local history; a proximity restarted after kill -9 was seen without it in 3 of
-    // 8 runs (cause in Fast DDS 2.9 not found), so the world is written again when readers join.
-    if (const int readers = world_out.matched(); readers != world_readers) {
-      if (readers > world_readers)
-        for (const auto& [name, o] : world) {
-          msg::Obstacle m;
-          ct::toMessage(o, m);
-          world_out.write(m);
-        }
+    // transient-local history; a proximity restarted after kill -9 was seen without it (cause
+    // in Fast DDS 2.9 not found), so the world is written again when a reader joins. Counted by
+    // the matches ever made: the killed reader's lease can expire between two looks at the
+    // current count, which then stays the same while a new reader joined (CI saw that too).
+    if (const int readers = world_out.matchedTotal(); readers > world_readers) {
+      for (const auto& [name, o] : world) {
+        msg::Obstacle m;
+        ct::toMessage(o, m);
+        world_out.write(m);
+      }
       world_readers = readers;
     }
     const bool got_state = states.waitForData(std::chrono::milliseconds(50));

@@ -329,8 +329,7 @@ config::ObstacleConfig fromMessage(const msg::Obstacle& in) {
   const double qn = o.pose.tail<4>().norm();
   if (std::abs(qn - 1.0) > 1e-6) {
     std::ostringstream m;
-    m << origin << ": pose: quaternion (qx qy qz qw) of norm " << qn
-      << ", expected 1 within 1e-6";
+    m << origin << ": pose: quaternion (qx qy qz qw) of norm " << qn << ", expected 1 within 1e-6";
     throw config::ConfigError(m.str());
   }
   if (in.activation_distance() > 0) o.activation_distance = in.activation_distance();
@@ -448,8 +447,7 @@ YAML::Node toNode(const msg::TaskCommand& in) {
   return root;
 }
 
-void toMessage(const sequencer::Action& a, const sequencer::System& system,
-               msg::TaskCommand& out) {
+void toMessage(const sequencer::Action& a, const sequencer::System& system, msg::TaskCommand& out) {
   using K = sequencer::Action::Kind;
   out.has_gain(false);
   out.has_target(false);
@@ -470,11 +468,13 @@ void toMessage(const sequencer::Action& a, const sequencer::System& system,
       static const char* names[6] = {"x", "y", "z", "rx", "ry", "rz"};
       std::string axes;
       for (int i = 0; i < 6; ++i)
-        if (t.axes[static_cast<std::size_t>(i)]) axes += std::string(axes.empty() ? "" : ",") + names[i];
+        if (t.axes[static_cast<std::size_t>(i)])
+          axes += std::string(axes.empty() ? "" : ",") + names[i];
       if (t.type == "com") {
         std::string com;
         for (int i = 0; i < 3; ++i)
-          if (t.axes[static_cast<std::size_t>(i)]) com += std::string(com.empty() ? "" : ",") + names[i];
+          if (t.axes[static_cast<std::size_t>(i)])
+            com += std::string(com.empty() ? "" : ",") + names[i];
         axes = com;
       }
       s.axes(axes);

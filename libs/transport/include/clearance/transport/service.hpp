@@ -21,10 +21,10 @@ template <class Msg>
 class Writer;
 
 struct ServiceArgs {
-  std::string config;          ///< --config DEPLOYMENT.yaml
-  std::optional<int> domain;   ///< --domain N
-  std::string scenario;        ///< --scenario FILE (sequencer)
-  bool start_now = false;      ///< --start (sequencer: do not wait for a start command)
+  std::string config;         ///< --config DEPLOYMENT.yaml
+  std::optional<int> domain;  ///< --domain N
+  std::string scenario;       ///< --scenario FILE (sequencer)
+  bool start_now = false;     ///< --start (sequencer: do not wait for a start command)
 };
 
 /// Parses `SERVICE --config FILE [--domain N] [--scenario FILE] [--start]`. On a bad command
