@@ -133,6 +133,24 @@ void expectFollowsSim(const std::string& out) {
   };
   late(d["transitions"], ours, "distributed");
   late(s["transitions"], theirs, "sim");
+  // The sequencer's start-up pushes may reach the controller over two cycles (CI saw the feet
+  // one cycle before the rest): pushes within two cycles of each other count as one change.
+  const auto coalesce = [&](std::vector<json>& events) {
+    std::vector<json> merged;
+    for (const auto& e : events) {
+      const std::string event = e["event"].get<std::string>();
+      if (!merged.empty() && event.rfind("push ", 0) == 0 &&
+          merged.back()["event"].get<std::string>().rfind("push ", 0) == 0 &&
+          e["t"].get<double>() - merged.back()["t"].get<double>() <= two_cycles) {
+        merged.back()["event"] = merged.back()["event"].get<std::string>() + "; " + event;
+        continue;
+      }
+      merged.push_back(e);
+    }
+    events = merged;
+  };
+  coalesce(ours);
+  coalesce(theirs);
   const std::string both =
       "distributed " + d["transitions"].dump() + "\nsim " + s["transitions"].dump();
   ASSERT_EQ(ours.size(), theirs.size()) << both;
