@@ -14,6 +14,11 @@ add_library(clearance_alloc_counter STATIC common/alloc_counter.cpp)
 target_include_directories(clearance_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(clearance_alloc_counter PRIVATE clearance_warnings)
 
+# The synthetic 30-link humanoid with STL meshes (issue 8), for a proximity test and benchmark.
+add_library(clearance_synthetic_humanoid STATIC common/synthetic_humanoid.cpp)
+target_include_directories(clearance_synthetic_humanoid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(clearance_synthetic_humanoid PUBLIC Eigen3::Eigen PRIVATE clearance_warnings)
+
 # clearance_add_gtest(NAME SOURCES a.cpp b.cpp LIBS lib... [ALLOC_COUNTER]
 #                     [PROPERTIES prop value...])   (PROPERTIES: CTest properties of every case)
 function(clearance_add_gtest name)

@@ -46,3 +46,11 @@ target_link_libraries(clearance_dds_round_trip PRIVATE clearance_transport clear
 add_executable(clearance_stpbv_cache_bench stpbv_cache_bench.cpp)
 target_link_libraries(clearance_stpbv_cache_bench PRIVATE clearance_geometry clearance_warnings)
 # --- end clearance_stpbv_cache_bench
+
+# --- clearance_tails_bench: query-time tails by status on 500-5000-vertex STP-BVs along a smooth
+# path that dwells separated, overlapping and deep, beside FCL on the hulls (issue 8).
+add_executable(clearance_tails_bench tails_bench.cpp)
+target_link_libraries(clearance_tails_bench PRIVATE clearance_proximity clearance_synthetic_humanoid
+  clearance_test_support fcl clearance_warnings)
+clearance_system_includes(clearance_tails_bench fcl)
+# --- end clearance_tails_bench

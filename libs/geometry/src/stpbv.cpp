@@ -310,6 +310,50 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
   }
   sphere.radius += d.r;
   bounding_sphere_ = sphere;
+  buildStartGrid();
+}
+
+int StpBv::gridCell(const Eigen::Vector3d& v) const {
+  // Cube map: the face of the largest |coordinate| (and its sign), then the other two coordinates
+  // over it, each in [-1, 1], cut into grid_ intervals.
+  const Eigen::Vector3d a = v.cwiseAbs();
+  int axis = 0;
+  if (a.y() > a[axis]) axis = 1;
+  if (a.z() > a[axis]) axis = 2;
+  const double major = a[axis];
+  if (!(major > 0.0)) return 0;
+  const int face = 2 * axis + (v[axis] < 0.0 ? 1 : 0);
+  const double s = v[(axis + 1) % 3] / major, t = v[(axis + 2) % 3] / major;
+  const int i = std::clamp(static_cast<int>((s + 1.0) * 0.5 * grid_), 0, grid_ - 1);
+  const int j = std::clamp(static_cast<int>((t + 1.0) * 0.5 * grid_), 0, grid_ - 1);
+  return (face * grid_ + i) * grid_ + j;
+}
+
+void StpBv::buildStartGrid() {
+  // About one cell per patch (at least 4 x 4 a face, at most kMaxGrid x kMaxGrid): a cell's
+  // patch is then a few region widths from any direction of the cell. Each cell is located by a
+  // walk from its neighbour's patch, so the grid costs a few steps per cell.
+  const double per_face = static_cast<double>(patches_.size()) / 6.0;
+  grid_ = std::clamp(static_cast<int>(std::ceil(std::sqrt(per_face))), 4, kMaxGrid);
+  start_cells_.assign(static_cast<std::size_t>(6 * grid_ * grid_), 0);
+  int previous = coldStartPatch(Eigen::Vector3d::UnitX());
+  for (int face = 0; face < 6; ++face) {
+    const int axis = face / 2;
+    const double sign = face % 2 ? -1.0 : 1.0;
+    for (int i = 0; i < grid_; ++i) {
+      for (int jj = 0; jj < grid_; ++jj) {
+        const int j = i % 2 ? grid_ - 1 - jj : jj;  // boustrophedon: each cell next to the last
+        Eigen::Vector3d v;
+        v[axis] = sign;
+        v[(axis + 1) % 3] = (2.0 * i + 1.0) / grid_ - 1.0;
+        v[(axis + 2) % 3] = (2.0 * j + 1.0) / grid_ - 1.0;
+        v.normalize();
+        previous = walkFrom(v, previous, kMaxWalkSteps, nullptr);
+        if (previous < 0) previous = bruteForcePatch(v);
+        start_cells_[static_cast<std::size_t>((face * grid_ + i) * grid_ + j)] = previous;
+      }
+    }
+  }
 }
 
 std::vector<Eigen::Vector3d> StpBv::vertices() const {
@@ -398,8 +442,31 @@ int StpBv::bruteForcePatch(const Eigen::Vector3d& v) const {
 }
 
 int StpBv::locatePatch(const Eigen::Vector3d& v, int hint, int* steps) const {
-  int id = (hint >= 0 && hint < static_cast<int>(patches_.size())) ? hint : coldStartPatch(v);
-  for (int step = 1; step <= kMaxWalkSteps; ++step) {
+  // From the hint when v is near its region (the warm case: 1-3 steps); otherwise, or when that
+  // walk takes more than kWarmWalkSteps (EPA's and cold GJK's directions jump across the body),
+  // from the grid cell of v; the brute-force scan only when both walks fail.
+  const bool warm = hint >= 0 && hint < static_cast<int>(patches_.size());
+  int walked = 0;
+  if (warm) {
+    const int id = walkFrom(v, hint, kWarmWalkSteps, &walked);
+    if (id >= 0) {
+      if (steps != nullptr) *steps = walked;
+      return id;
+    }
+  }
+  int more = 0;
+  const int id =
+      walkFrom(v, start_cells_[static_cast<std::size_t>(gridCell(v))], kMaxWalkSteps, &more);
+  if (id >= 0) {
+    if (steps != nullptr) *steps = walked + more;
+    return id;
+  }
+  if (steps != nullptr) *steps = -1;
+  return bruteForcePatch(v);
+}
+
+int StpBv::walkFrom(const Eigen::Vector3d& v, int id, int max_steps, int* steps) const {
+  for (int step = 1; step <= max_steps; ++step) {
     const Patch& patch = patches_[static_cast<std::size_t>(id)];
     const Limit* limit = limits_.data() + patch.first_limit;
     double worst = kRegionTolerance;
@@ -417,8 +484,8 @@ int StpBv::locatePatch(const Eigen::Vector3d& v, int hint, int* steps) const {
     }
     id = next;
   }
-  if (steps != nullptr) *steps = -1;
-  return bruteForcePatch(v);
+  if (steps != nullptr) *steps = max_steps;
+  return -1;
 }
 
 Eigen::Vector3d StpBv::coreSupport(const Eigen::Vector3d& direction, SupportHint& hint) const {

@@ -2,3 +2,5 @@ clearance_add_gtest(clearance_proximity_test SOURCES proximity_test.cpp LIBS cle
 clearance_add_gtest(clearance_gradient_test SOURCES gradient_test.cpp LIBS clearance_proximity)
 clearance_add_gtest(clearance_proximity_alloc_test SOURCES proximity_alloc_test.cpp
   LIBS clearance_proximity ALLOC_COUNTER)
+clearance_add_gtest(clearance_synthetic_humanoid_test SOURCES synthetic_humanoid_test.cpp
+  LIBS clearance_proximity clearance_synthetic_humanoid)

@@ -77,3 +77,46 @@ TEST(StpBvSupport, CoherentWalkIsCheap) {
   EXPECT_LT(double(total_steps) / count, 1.5);  // the same patch or a neighbour almost always
   EXPECT_TRUE(sum.allFinite());
 }
+
+TEST(StpBvSupport, FarJumpsStartFromTheDirectionGrid) {
+  // EPA's and a cold GJK's directions jump across the body: from a cold hint, or from the hint
+  // of an unrelated direction, the walk restarts from the direction grid and finds the patch
+  // of the brute-force scan in a few steps, never falling back to the scan. A float32 ellipsoid
+  // of 2000 vertices (12k patches, all tiny), as a scanned link's hull.
+  std::vector<Eigen::Vector3d> points;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, rho = std::sqrt(1 - z * z), a = 2.39996323 * i;
+    points.emplace_back(static_cast<float>(0.12 * rho * std::cos(a)),
+                        static_cast<float>(0.08 * rho * std::sin(a)), static_cast<float>(0.06 * z));
+  }
+  const cg::StpBv stpbv = cg::buildStpBv(points, {0.005, 1.0, true});
+  std::mt19937 engine(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_int_distribution<int> patch_of(0, stpbv.patchCount() - 1);
+  long total_steps = 0;
+  int fallbacks = 0, queries = 0;
+  double worst = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3d v =
+        Eigen::Vector3d(normal(engine), normal(engine), normal(engine)).normalized();
+    for (const int hint : {-1, patch_of(engine)}) {
+      int steps = 0;
+      cg::SupportHint h;
+      h.feature = hint;
+      const Eigen::Vector3d walked = stpbv.coreSupport(v, h);
+      stpbv.locatePatch(v, hint, &steps);
+      worst = std::max(worst, v.dot(stpbv.coreSupportBruteForce(v)) - v.dot(walked));
+      ++queries;
+      if (steps < 0)
+        ++fallbacks;
+      else
+        total_steps += steps;
+    }
+  }
+  std::printf("far jumps: %.1f walk steps per query (%d patches)\n", double(total_steps) / queries,
+              stpbv.patchCount());
+  EXPECT_EQ(fallbacks, 0);
+  EXPECT_LE(worst, 1e-12);                         // the walk's patch supports as far as the scan's
+  EXPECT_LT(double(total_steps) / queries, 12.0);  // 8 from a far hint, then a few from the grid
+}

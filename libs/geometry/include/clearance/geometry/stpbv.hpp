@@ -90,6 +90,13 @@ class StpBv final : public ConvexShape {
   /// warm hint and rarely more than ~20 from a cold one; 64 leaves room and bounds the cost of a
   /// walk that cycles on a boundary.
   static constexpr int kMaxWalkSteps = 64;
+  /// Steps a walk from the hint may take before the walk restarts from the direction grid: a
+  /// warm query needs 1-3; a direction far from the hint (EPA, a cold GJK start) is closer to
+  /// its grid cell's patch than to the hint's.
+  static constexpr int kWarmWalkSteps = 8;
+  /// Largest side of a face of the direction grid (a cube map of unit directions, each cell
+  /// holding the patch whose region holds the cell's centre): 6 x 96 x 96 cells at most.
+  static constexpr int kMaxGrid = 96;
 
   /// A direction counts as inside a region limit when it violates it by at most this much (in
   /// units of cos/dot product). It stops walks from bouncing between two patches across a shared
@@ -180,6 +187,10 @@ class StpBv final : public ConvexShape {
   Eigen::Vector3d patchSupport(const Patch& patch, const Eigen::Vector3d& v) const;
   int coldStartPatch(const Eigen::Vector3d& v) const;
   int bruteForcePatch(const Eigen::Vector3d& v) const;
+  /// The greedy walk from patch `id`: the patch whose region holds v, or -1 after `max_steps`.
+  int walkFrom(const Eigen::Vector3d& v, int id, int max_steps, int* steps) const;
+  int gridCell(const Eigen::Vector3d& v) const;
+  void buildStartGrid();
 
   StpBvDescription description_;
   std::vector<Patch> patches_;
@@ -187,6 +198,8 @@ class StpBv final : public ConvexShape {
   int merged_big_sphere_count_ = 0;
   int real_torus_count_ = 0;
   BoundingSphere bounding_sphere_;
+  int grid_ = 0;                           ///< cells per side of a face of the direction grid
+  std::vector<std::int32_t> start_cells_;  ///< 6 grid_² patch ids (gridCell order)
 };
 
 }  // namespace clearance::geometry
