@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "clearance/config/deployment.hpp"
@@ -27,12 +29,14 @@ namespace {
 namespace ct = clearance::transport;
 using Clock = std::chrono::steady_clock;
 
-/// Waits for a matched reader, writes, and waits until every matched reader acknowledged the
-/// sample, so that the process can exit without losing it.
+/// Waits for a matched reader of another process (`local_readers`: this process's own readers
+/// of the topic, which match at once), writes, and waits until every matched reader
+/// acknowledged the sample, so that the process can exit without losing it.
 template <class Msg>
-bool deliver(ct::Writer<Msg>& writer, const Msg& m, double timeout_s, const char* what) {
+bool deliver(ct::Writer<Msg>& writer, const Msg& m, double timeout_s, const char* what,
+             int local_readers = 0) {
   const auto timeout = std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000));
-  if (!writer.waitForMatch(1, timeout)) {
+  if (!writer.waitForMatch(local_readers + 1, timeout)) {
     std::cerr << "pub: no reader of " << writer.topic() << " within " << timeout_s << " s (" << what
               << " not running?";
     if (writer.incompatibleQos() > 0)
@@ -44,10 +48,64 @@ bool deliver(ct::Writer<Msg>& writer, const Msg& m, double timeout_s, const char
   return writer.waitForAcknowledgments(timeout);
 }
 
+/// Whether `echo` is `mine` as the world keeper writes it back (it re-encodes what it read).
+bool sameObstacle(const msg::Obstacle& mine, const msg::Obstacle& echo) {
+  if (mine.name() != echo.name() || mine.shape() != echo.shape() || mine.frame() != echo.frame() ||
+      std::abs(mine.radius() - echo.radius()) > 1e-12 ||
+      std::abs(mine.length() - echo.length()) > 1e-12)
+    return false;
+  for (std::size_t i = 0; i < 3; ++i)
+    if (std::abs(mine.half_extents()[i] - echo.half_extents()[i]) > 1e-12) return false;
+  for (std::size_t i = 0; i < 7; ++i)
+    if (std::abs(mine.pose()[i] - echo.pose()[i]) > 1e-9) return false;
+  return true;
+}
+
+/// After an add or move: waits until the world keeper (clearance-sequencer, which republishes
+/// every obstacle with its own transient-local writer) holds this obstacle, seen as its echo
+/// from another process. Without that wait the app could exit before the keeper's reader had
+/// matched its writer (proximity matched first): the obstacle then lived only as long as the
+/// proximity that got it, and a restarted proximity never saw it. When no sequencer reports
+/// health within kKeeperDiscovery, there is no keeper to wait for.
+bool waitForWorldKeeper(ct::Reader<msg::Obstacle>& echoes, ct::Reader<msg::Health>& healths,
+                        const msg::Obstacle& mine, double timeout_s) {
+  // Health comes at 1 Hz, after discovery: three periods and a half.
+  constexpr auto kKeeperDiscovery = std::chrono::milliseconds(3500);
+  const auto start = Clock::now();
+  const auto timeout = std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000));
+  bool keeper = false;
+  msg::Obstacle echo;
+  msg::Health health;
+  while (Clock::now() - start < timeout) {
+    while (healths.take(health))
+      keeper = keeper || health.service().to_string() == "sequencer";
+    for (ct::Change c; (c = echoes.takeNext(echo)) != ct::Change::kNone;)
+      if (c == ct::Change::kData && echoes.lastFromOtherParticipant() && sameObstacle(mine, echo))
+        return true;
+    if (!keeper && Clock::now() - start > kKeeperDiscovery) {
+      std::cerr << "pub: no world keeper (clearance-sequencer) on this domain: obstacle "
+                << mine.name().to_string() << " lasts as long as the proximity that has it\n";
+      return true;
+    }
+    echoes.waitForData(std::chrono::milliseconds(20));
+  }
+  std::cerr << "pub: the world keeper (clearance-sequencer) did not confirm obstacle "
+            << mine.name().to_string() << " within " << timeout_s << " s\n";
+  return false;
+}
+
 int pubObstacle(const std::string& verb, const Args& args) {
   const auto deployment = config::loadDeploymentConfig(args.require("config"));
   ct::Participant participant(deployment.dds, domainOption(args), "clearance_pub");
   ct::Writer<msg::Obstacle> writer(participant);
+  // Add and move read the echo of the world keeper; remove creates no reader (a reader joining
+  // makes the keeper write its world again, which must not race with the removal).
+  std::optional<ct::Reader<msg::Obstacle>> echoes;
+  std::optional<ct::Reader<msg::Health>> healths;
+  if (verb == "add" || verb == "move") {
+    echoes.emplace(participant);
+    healths.emplace(participant);
+  }
   msg::Obstacle m;
   m.name(args.require("name"));
   const std::string shape = args.get("shape").value_or("sphere");
@@ -80,7 +138,8 @@ int pubObstacle(const std::string& verb, const Args& args) {
   const double timeout = args.get("timeout") ? args.number("timeout") : 10.0;
   bool ok = false;
   if (verb == "add" || verb == "move") {
-    ok = deliver(writer, m, timeout, "proximity or the sequencer");
+    ok = deliver(writer, m, timeout, "proximity or the sequencer", 1) &&
+         waitForWorldKeeper(*echoes, *healths, m, timeout);
   } else if (verb == "remove") {
     const auto t = std::chrono::milliseconds(static_cast<long long>(timeout * 1000));
     ok = writer.waitForMatch(1, t);

@@ -182,11 +182,13 @@ int run(const ct::ServiceArgs& args) {
   ct::announceReady("sequencer");
   int world_readers = world_out.matchedTotal();
   while (!ct::stopRequested()) {
-    // A reader that joins (a restarted proximity) should get the world from this writer's
-    // transient-local history; a proximity restarted after kill -9 was seen without it (cause
-    // in Fast DDS 2.9 not found), so the world is written again when a reader joins. Counted by
-    // the matches ever made: the killed reader's lease can expire between two looks at the
-    // current count, which then stays the same while a new reader joined (CI saw that too).
+    // A reader that joins (a restarted proximity) gets the world from this writer's
+    // transient-local history; the world is also written again when a reader joins, so that
+    // it holds even if that history was not delivered. Counted by the matches ever made: the
+    // killed reader's lease can expire between two looks at the current count, which then stays
+    // the same while a new reader joined (CI saw that). What made a restarted proximity miss an
+    // app's obstacle was the app exiting before this process had read it; `pub obstacle` now
+    // waits for this keeper's echo.
     if (const int readers = world_out.matchedTotal(); readers > world_readers) {
       for (const auto& [name, o] : world) {
         msg::Obstacle m;

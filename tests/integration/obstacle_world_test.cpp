@@ -42,13 +42,10 @@ ObstacleView view(const json& frame, const std::string& name) {
   return v;
 }
 
-// Known failure, kept visible as DISABLED (run it with --gtest_also_run_disabled_tests, 30 s):
-// on 2026-12-17 it failed in 5 of 8 runs on this machine, quiet or loaded, always at the same
-// point: a proximity restarted after kill -9 never receives box1, although the sequencer writes
-// its world again when a reader joins (now counted by total matches). The avoidance and the
-// publisher's exit parts pass in every run. Issue 7 stays open on it.
-TEST_F(ObstacleWorld,
-       DISABLED_PublishedObstacleIsAvoidedAndSurvivesThePublisherAndAProximityRestart) {
+// The restart part failed in 5 of 8 runs until `pub obstacle add` waited for the world keeper:
+// the app wrote as soon as proximity's reader matched and exited before the sequencer's reader
+// had, so only the proximity it then killed ever held box1.
+TEST_F(ObstacleWorld, PublishedObstacleIsAvoidedAndSurvivesThePublisherAndAProximityRestart) {
   const int domain = testing::testDomain(32);
   const std::string deployment = testing::sourceDir() + "/config/deployments/humanoid.yaml";
   const std::string dir = testing::makeTempDir("obstacle-world");

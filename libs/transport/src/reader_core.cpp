@@ -62,6 +62,7 @@ struct ReaderCore::Impl {
   std::string topic_name;
   ReaderListener listener;  // declared before the reader: it must outlive it
   dds::DataReader* reader = nullptr;
+  bool last_foreign = false;  // the last taken change came from another participant's writer
 };
 
 ReaderCore::ReaderCore(Participant& participant, NewTopicDataType new_type,
@@ -96,6 +97,8 @@ ReaderCore::Taken ReaderCore::takeNext(void* sample, InstanceKey& instance) {
   if (impl_->reader->take_next_sample(sample, &info) != ReturnCode_t::RETCODE_OK)
     return Taken::kNothing;
   std::memcpy(instance.data(), info.instance_handle.value, instance.size());
+  impl_->last_foreign = info.sample_identity.writer_guid().guidPrefix !=
+                        impl_->participant.participant->guid().guidPrefix;
   if (info.valid_data) return Taken::kData;
   if (info.instance_state == dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) return Taken::kDisposed;
   return Taken::kOtherChange;
@@ -103,6 +106,10 @@ ReaderCore::Taken ReaderCore::takeNext(void* sample, InstanceKey& instance) {
 
 bool ReaderCore::waitForData(std::chrono::nanoseconds timeout) {
   return impl_->reader->wait_for_unread_message(toDuration(timeout));
+}
+
+bool ReaderCore::lastFromOtherParticipant() const {
+  return impl_->last_foreign;
 }
 
 int ReaderCore::matched() const {

@@ -158,6 +158,27 @@ TEST(Transport, LateReaderGetsTheLiveObstacles) {
   EXPECT_EQ(got.name(), "ball");
 }
 
+TEST(Transport, ReaderTellsItsOwnProcessSamplesFromOthers) {
+  // `pub obstacle` waits for the world keeper's echo: a sample of its own writer must not count.
+  const int domain = testing::testDomain(13);
+  Participant a(testing::testQosProfiles(), domain, "own");
+  Participant b(testing::testQosProfiles(), domain, "other");
+  Writer<msg::Obstacle> own_writer(a);
+  Reader<msg::Obstacle> reader(a);
+  Writer<msg::Obstacle> other_writer(b);
+  ASSERT_TRUE(reader.waitForMatch(2, kDiscoveryTimeout));
+  ASSERT_TRUE(own_writer.write(ball()));
+  msg::Obstacle got;
+  ASSERT_EQ(nextChange(reader, got), Change::kData);
+  EXPECT_FALSE(reader.lastFromOtherParticipant());
+  msg::Obstacle box = ball();
+  box.name("box");
+  ASSERT_TRUE(other_writer.write(box));
+  ASSERT_EQ(nextChange(reader, got), Change::kData);
+  EXPECT_EQ(got.name(), "box");
+  EXPECT_TRUE(reader.lastFromOtherParticipant());
+}
+
 // Every topic's writer and reader profiles of test.xml fit each other (no incompatible QoS).
 template <class Msg>
 void expectTopicMatches(Participant& a, Participant& b) {

@@ -91,6 +91,10 @@ class Reader {
     }
   }
 
+  /// Whether the change takeNext() returned last came from another participant's writer (not
+  /// one of this process's own).
+  bool lastFromOtherParticipant() const { return core_.lastFromOtherParticipant(); }
+
   /// Waits until an untaken sample is there; false on timeout.
   bool waitForData(std::chrono::nanoseconds timeout) { return core_.waitForData(timeout); }
 

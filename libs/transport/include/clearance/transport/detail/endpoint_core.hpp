@@ -64,6 +64,8 @@ class ReaderCore {
 
   /// Takes the oldest sample into `sample`; `instance` receives its instance's key.
   Taken takeNext(void* sample, InstanceKey& instance);
+  /// Whether the change takeNext() took last came from a writer of another participant.
+  bool lastFromOtherParticipant() const;
   bool waitForData(std::chrono::nanoseconds timeout);
   int matched() const;
   bool waitForMatch(int count, std::chrono::nanoseconds timeout) const;
