@@ -12,8 +12,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -38,6 +40,11 @@ constexpr double kPolygonCollinearTolerance = 1e-12;
 /// A member of the current face that would stop the rotation after a turn of at most this many
 /// co-sphericity tolerances (radians) is part of the current face, not of the next one.
 constexpr double kSameFaceTurnFactor = 100.0;
+/// rotateAboutEdge's pruning: the points of smallest bound evaluated first (16 was the fastest on
+/// a 5000-point float32 ellipsoid: 0.60 s, against 0.83 s with 8 and 0.80 s with 32), and the
+/// margin (rad) by which a point's lower bound must pass the best leave found before it is skipped.
+constexpr std::size_t kPruneSeeds = 16;
+constexpr double kPruneMargin = 1e-9;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -127,15 +134,18 @@ class BallHullWrapper {
 
   /// The face of the ball centred at `center`: its members and their convex polygon.
   Face makeFace(const Eigen::Vector3d& center, std::initializer_list<int> forced) const {
-    checkContainment(center);
+    // One pass over the points in squared distances: the containment check and the members.
+    const double limit = rho_ * (1.0 + kContainmentRelativeTolerance);
+    const double on_sphere = rho_ * (1.0 - tolerance_);
+    const double limit2 = limit * limit, on_sphere2 = on_sphere * on_sphere;
     Face face;
     face.center = center;
-    const double on_sphere = rho_ * (1.0 - tolerance_);
     for (std::size_t q = 0; q < p_.size(); ++q) {
+      const double d2 = (p_[q] - center).squaredNorm();
+      if (d2 > limit2) checkContainment(center);  // throws, naming the point
       const bool is_forced =
           std::find(forced.begin(), forced.end(), static_cast<int>(q)) != forced.end();
-      if (is_forced || (p_[q] - center).norm() >= on_sphere)
-        face.members.push_back(static_cast<int>(q));
+      if (is_forced || d2 >= on_sphere2) face.members.push_back(static_cast<int>(q));
     }
     // Gnomonic projection about the direction from the centre toward the points' enclosing
     // centre: every member is within 90 degrees of it (the members lie in a cap of chord radius
@@ -232,23 +242,65 @@ class BallHullWrapper {
     // x cos t + y sin t >= k_q (x, y its coordinates along e1, e2), i.e. while
     // |t - phi| <= alpha with phi = atan2(y, x), cos alpha = k_q / hypot(x, y). It leaves at
     // t = phi + alpha.
+    //
+    // Pruning (exact: it skips only points that cannot leave first). With D(t) = |q − c(t)|,
+    // D² = |d|² + circle² − 2 circle (x cos t + y sin t), so |dD²/dt| ≤ 2 circle hypot(x, y) ≤
+    // 2 circle |d|: a point inside the starting ball (D0 < ρ) stays inside while
+    // t < (ρ² − D0²) / (2 circle |d|). A first pass takes each point's key (ρ² − D0²)² / |d|²
+    // (the bound squared, times 4 circle²; no root) and evaluates the kPruneSeeds smallest
+    // exactly; the second evaluates only the points whose bound is below the best leave found,
+    // by kPruneMargin (rad, far above the rounding of either side).
     double best = 2.0 * kPi + 1.0;
-    for (std::size_t q = 0; q < p_.size(); ++q) {
+    const auto leaveOf = [&](std::size_t q) {
       const int qi = static_cast<int>(q);
-      if (qi == u || qi == v) continue;
+      if (qi == u || qi == v) return 2.0 * kPi + 1.0;
       const bool member = std::find(excluded.begin(), excluded.end(), qi) != excluded.end();
       const Eigen::Vector3d d = p_[q] - mid;
       const double x = d.dot(e1);
       const double y = d.dot(e2);
       const double s = std::hypot(x, y);
       const double k = (d.squaredNorm() + circle * circle - rho_ * rho_) / (2.0 * circle);
-      if (k <= -s) continue;  // inside for every angle (e.g. on the segment [u, v])
+      if (k <= -s) return 2.0 * kPi + 1.0;  // inside for every angle (on the segment [u, v])
       const double alpha = std::acos(std::clamp(k / s, -1.0, 1.0));
       const double leave = std::max(0.0, std::atan2(y, x) + alpha);
       // A member of the current face leaves at 2 alpha > 0 (it is on the inner side of the edge);
       // a turn within the co-sphericity tolerance would only find the current face again.
-      if (member && leave <= kSameFaceTurnFactor * tolerance_) continue;
-      best = std::min(best, leave);
+      if (member && leave <= kSameFaceTurnFactor * tolerance_) return 2.0 * kPi + 1.0;
+      return leave;
+    };
+    const std::size_t n = p_.size();
+    const double rho2 = rho_ * rho_;
+    key_.resize(n);
+    std::array<std::size_t, kPruneSeeds> seeds{};
+    std::array<double, kPruneSeeds> seed_key;
+    seed_key.fill(std::numeric_limits<double>::infinity());
+    for (std::size_t q = 0; q < n; ++q) {
+      const double room = rho2 - (p_[q] - start).squaredNorm();
+      const double d2 = (p_[q] - mid).squaredNorm();
+      // No bound for a point on or outside the starting sphere, or at the edge's midpoint.
+      const double key = room > 0.0 && d2 > 0.0 ? room * room / d2 : 0.0;
+      key_[q] = key;
+      if (key >= seed_key.back()) continue;
+      std::size_t at = kPruneSeeds - 1;  // insertion into the sorted seeds
+      while (at > 0 && seed_key[at - 1] > key) {
+        seed_key[at] = seed_key[at - 1];
+        seeds[at] = seeds[at - 1];
+        --at;
+      }
+      seed_key[at] = key;
+      seeds[at] = q;
+    }
+    for (std::size_t i = 0; i < kPruneSeeds && i < n; ++i)
+      if (std::isfinite(seed_key[i])) best = std::min(best, leaveOf(seeds[i]));
+    const double scale = 4.0 * circle * circle;
+    double threshold = scale * (best + kPruneMargin) * (best + kPruneMargin);
+    for (std::size_t q = 0; q < n; ++q) {
+      if (key_[q] >= threshold && circle > 0.0) continue;
+      const double leave = leaveOf(q);
+      if (leave < best) {
+        best = leave;
+        threshold = scale * (best + kPruneMargin) * (best + kPruneMargin);
+      }
     }
     if (best > 2.0 * kPi)
       throw GeometryError("buildStpBv: internal error, the ball rotating about edge (" +
@@ -322,6 +374,7 @@ class BallHullWrapper {
   const Eigen::Vector3d inner_;
   const Eigen::Vector3d plane_normal_;
   const double tolerance_;
+  mutable std::vector<double> key_;  // rotateAboutEdge's scratch: each point's pruning key
   std::vector<Face> faces_;
   std::map<EdgeKey, std::pair<int, int>> edge_index_;  // -> (face, polygon edge index)
 };
