@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -278,12 +279,19 @@ void runSyntheticHumanoid() {
 
 }  // namespace
 
-int main() {
+// Usage: clearance_tails_bench [VERTICES...] (default 500 2000 5000, then the synthetic humanoid;
+// with arguments, only those pair sizes).
+int main(int argc, char** argv) {
   std::printf(
       "Bounded tails (issue 8): STP-BV r = %.3f m, R = %.1f m, float32 ellipsoid hulls;\n"
       "path: %.3f rad and at most %.3f m per query, signed distance swept between -%.2f\n"
       "and +%.2f m every %d queries; FCL = fcl::distance (libccd, signed) on the hulls.\n",
       kSmallRadius, kBigRadius, kTurnStep, kMaxStep, kDeepest, kFarthest, kWavePeriod);
+  if (argc > 1) {
+    for (int i = 1; i < argc; ++i)
+      run(std::atoi(argv[i]));
+    return 0;
+  }
   for (int vertices : {500, 2000, 5000})
     run(vertices);
   runSyntheticHumanoid();

@@ -117,6 +117,6 @@ TEST(StpBvSupport, FarJumpsStartFromTheDirectionGrid) {
   std::printf("far jumps: %.1f walk steps per query (%d patches)\n", double(total_steps) / queries,
               stpbv.patchCount());
   EXPECT_EQ(fallbacks, 0);
-  EXPECT_LE(worst, 1e-12);                         // the walk's patch supports as far as the scan's
-  EXPECT_LT(double(total_steps) / queries, 12.0);  // 8 from a far hint, then a few from the grid
+  EXPECT_LE(worst, 1e-12);                        // the walk's patch supports as far as the scan's
+  EXPECT_LT(double(total_steps) / queries, 8.0);  // 2 from a far hint, then a few from the grid
 }

@@ -91,9 +91,11 @@ class StpBv final : public ConvexShape {
   /// walk that cycles on a boundary.
   static constexpr int kMaxWalkSteps = 64;
   /// Steps a walk from the hint may take before the walk restarts from the direction grid: a
-  /// warm query needs 1-3; a direction far from the hint (EPA, a cold GJK start) is closer to
-  /// its grid cell's patch than to the hint's.
-  static constexpr int kWarmWalkSteps = 8;
+  /// coherent query stays on the hint's patch or moves to a neighbour; a direction farther away
+  /// (EPA, GJK's first iterations, a cold start) is closer to its grid cell's patch than to the
+  /// hint's. Measured on two 5000-vertex bodies (tails benchmark): 8 steps gave a deep-query
+  /// median of 62 µs, 4 gave 37, 2 gave 28 (1 no better); separated p99 19 -> 9.6 µs.
+  static constexpr int kWarmWalkSteps = 2;
   /// Largest side of a face of the direction grid (a cube map of unit directions, each cell
   /// holding the patch whose region holds the cell's centre): 6 x 96 x 96 cells at most.
   static constexpr int kMaxGrid = 96;
