@@ -25,6 +25,7 @@
 #include "clearance/geometry/stpbv_builder.hpp"
 #include "clearance/model/kinematics.hpp"
 #include "clearance/proximity/proximity_setup.hpp"
+#include "fcl_convex.hpp"
 #include "shared_data.hpp"
 
 namespace {
@@ -37,13 +38,7 @@ struct PairFixture {
   bool ok = false;
 };
 
-std::shared_ptr<fcl::CollisionGeometryd> fclConvex(const geometry::ConvexHull& hull) {
-  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
-  auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& t : hull.triangles)
-    faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
-}
+using bench::fclConvex;
 
 /// The pairs measured: the paper's distance-control pair (head and right gripper, Fig. 3-4),
 /// the right hand against the chest, and the left forearm against the left thigh (Fig. 6).

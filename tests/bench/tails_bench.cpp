@@ -32,6 +32,7 @@
 #include "clearance/geometry/stpbv_builder.hpp"
 #include "clearance/model/kinematics.hpp"
 #include "clearance/proximity/proximity_setup.hpp"
+#include "fcl_convex.hpp"
 #include "shared_data.hpp"
 #include "synthetic_humanoid.hpp"
 
@@ -69,13 +70,7 @@ std::vector<Eigen::Vector3d> ellipsoidPoints(int count, const Eigen::Vector3d& a
   return points;
 }
 
-std::shared_ptr<fcl::CollisionGeometryd> fclConvex(const geometry::ConvexHull& hull) {
-  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
-  auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& t : hull.triangles)
-    faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
-}
+using bench::fclConvex;
 
 enum Regime { kSeparated, kOverlapping, kDeep, kOther, kRegimes };
 const char* kRegimeNames[] = {"separated", "overlapping", "deep", "capped/other"};
