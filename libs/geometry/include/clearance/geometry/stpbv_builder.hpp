@@ -60,8 +60,10 @@ inline constexpr std::array<double, 2> kPerturbationLadder{1e-6, 1e-5};
 
 /// The body is too large for R when its smallest enclosing radius reaches this fraction of
 /// rho = R - r: near rho the ball hull tends to a sphere of radius rho (faces become hemispheres)
-/// and the gift-wrapping becomes ill-conditioned.
-inline constexpr double kMaxEnclosingRadiusFraction = 0.95;
+/// and the gift-wrapping becomes ill-conditioned. It was 0.95: the long sweep found float32 torus
+/// sections at 0.87-0.9 rho (1.7-1.8 m with R = 1 m) whose STP-BV left points up to 0.49 m
+/// outside, and at 0.8 both build right (a larger R is tighter, not looser: flatter faces).
+inline constexpr double kMaxEnclosingRadiusFraction = 0.8;
 
 /// A body too large for R gets R := r + kEnlargedRhoFactor × (smallest enclosing radius).
 inline constexpr double kEnlargedRhoFactor = 1.5;
