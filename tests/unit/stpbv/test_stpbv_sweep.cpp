@@ -179,6 +179,18 @@ TEST(StpBvSweep, BudgetedSubset) {
   sweep(600, 256, 1000);
 }
 
+TEST(StpBvSweep, LargeTorusSectionsKeepTheirPointsInside) {
+  // Two cases of the long sweep: float32 torus sections of 1.7-1.8 m with R = 1 m (enclosing
+  // radius 0.87-0.9 rho). Built with that R they left points up to 0.49 m outside; R is now
+  // enlarged from 0.8 rho (kMaxEnclosingRadiusFraction).
+  SweepTally t;
+  for (const unsigned seed : {100799u, 101278u})
+    runCase(makeCase(seed, 2000), t);
+  EXPECT_EQ(t.failed, 0);
+  EXPECT_LE(t.worst_depth, 1e-9);    // every point at depth >= r
+  EXPECT_LE(t.worst_support, 1e-5);  // and within 1e-5 m of the double-precision STP-BV
+}
+
 TEST(StpBvSweep, DISABLED_Long) {
   const char* env = std::getenv("CLEARANCE_SWEEP_CASES");
   sweep(env ? std::atoi(env) : 10000, 2000, 100000);
