@@ -180,23 +180,10 @@ int run(const ct::ServiceArgs& args) {
   for (const auto& o : deployment.proximity.obstacles)
     publishObstacle(o);
   ct::announceReady("sequencer");
-  int world_readers = world_out.matchedTotal();
+  // A reader that joins later (a restarted proximity) gets the world from world_out's
+  // transient-local history. An app's obstacle is in that history once this loop has read it:
+  // `pub obstacle` waits for this writer's echo before it exits.
   while (!ct::stopRequested()) {
-    // A reader that joins (a restarted proximity) gets the world from this writer's
-    // transient-local history; the world is also written again when a reader joins, so that
-    // it holds even if that history was not delivered. Counted by the matches ever made: the
-    // killed reader's lease can expire between two looks at the current count, which then stays
-    // the same while a new reader joined (CI saw that). What made a restarted proximity miss an
-    // app's obstacle was the app exiting before this process had read it; `pub obstacle` now
-    // waits for this keeper's echo.
-    if (const int readers = world_out.matchedTotal(); readers > world_readers) {
-      for (const auto& [name, o] : world) {
-        msg::Obstacle m;
-        ct::toMessage(o, m);
-        world_out.write(m);
-      }
-      world_readers = readers;
-    }
     const bool got_state = states.waitForData(std::chrono::milliseconds(50));
     while (healths.take(h)) {
       const std::string s = h.state().to_string();

@@ -12,23 +12,16 @@ namespace clearance::transport::detail {
 class MatchCount {
  public:
   /// From Fast DDS's listener thread: the current number of matched peers.
-  /// `total`: the matches ever made (Fast DDS's total_count), which a reader that leaves and
-  /// another that joins between two looks at `current` still move.
-  void set(int current, int total = 0) {
+  void set(int current) {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       current_ = current;
-      total_ = total;
     }
     changed_.notify_all();
   }
   int get() const {
     const std::lock_guard<std::mutex> lock(mutex_);
     return current_;
-  }
-  int total() const {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return total_;
   }
   bool waitFor(int count, std::chrono::nanoseconds timeout) const {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -39,7 +32,6 @@ class MatchCount {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   int current_ = 0;
-  int total_ = 0;
 };
 
 /// Totals reported by Fast DDS's status callbacks (each status carries its running total).

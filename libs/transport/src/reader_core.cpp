@@ -63,6 +63,7 @@ struct ReaderCore::Impl {
   ReaderListener listener;  // declared before the reader: it must outlive it
   dds::DataReader* reader = nullptr;
   bool last_foreign = false;  // the last taken change came from another participant's writer
+  eprosima::fastrtps::rtps::GuidPrefix_t own_prefix;  // this participant's
 };
 
 ReaderCore::ReaderCore(Participant& participant, NewTopicDataType new_type,
@@ -70,6 +71,7 @@ ReaderCore::ReaderCore(Participant& participant, NewTopicDataType new_type,
                        std::function<void()> on_data)
     : impl_(std::make_unique<Impl>(*participant.impl_, topic, std::move(on_data))) {
   auto& p = impl_->participant;
+  impl_->own_prefix = p.participant->guid().guidPrefix;
   dds::Topic* dds_topic = p.topic(topic, new_type);
   impl_->reader = p.subscriber->create_datareader_with_profile(dds_topic, profile, &impl_->listener,
                                                                dds::StatusMask::all());
@@ -97,8 +99,7 @@ ReaderCore::Taken ReaderCore::takeNext(void* sample, InstanceKey& instance) {
   if (impl_->reader->take_next_sample(sample, &info) != ReturnCode_t::RETCODE_OK)
     return Taken::kNothing;
   std::memcpy(instance.data(), info.instance_handle.value, instance.size());
-  impl_->last_foreign = info.sample_identity.writer_guid().guidPrefix !=
-                        impl_->participant.participant->guid().guidPrefix;
+  impl_->last_foreign = info.sample_identity.writer_guid().guidPrefix != impl_->own_prefix;
   if (info.valid_data) return Taken::kData;
   if (info.instance_state == dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) return Taken::kDisposed;
   return Taken::kOtherChange;

@@ -16,7 +16,7 @@ namespace {
 class WriterListener : public dds::DataWriterListener {
  public:
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
-    matched.set(s.current_count, s.total_count);
+    matched.set(s.current_count);
   }
   void on_offered_incompatible_qos(dds::DataWriter*,
                                    const dds::OfferedIncompatibleQosStatus& s) override {
@@ -85,10 +85,6 @@ bool WriterCore::waitForAcknowledgments(std::chrono::nanoseconds timeout) {
 
 int WriterCore::matched() const {
   return impl_->listener.matched.get();
-}
-
-int WriterCore::matchedTotal() const {
-  return impl_->listener.matched.total();
 }
 
 bool WriterCore::waitForMatch(int count, std::chrono::nanoseconds timeout) const {

@@ -44,9 +44,6 @@ class Writer {
   }
   /// Readers currently matched.
   int matched() const { return core_.matched(); }
-  /// Readers ever matched: it grows with every reader that joins, even when another left
-  /// between two looks (the current count then stays the same).
-  int matchedTotal() const { return core_.matchedTotal(); }
   /// Waits until at least `count` readers are matched; false on timeout.
   bool waitForMatch(int count, std::chrono::nanoseconds timeout) const {
     return core_.waitForMatch(count, timeout);
