@@ -33,9 +33,12 @@ namespace {
 /// wrong (a bug or input beyond double precision); reported instead of building a wrong volume.
 constexpr double kContainmentRelativeTolerance = 1e-6;
 
-/// 2D cross products (gnomonic plane, dimensionless) below this count as collinear when ordering
-/// a face's polygon; such middle points lie on an edge arc and get no patch of their own.
-constexpr double kPolygonCollinearTolerance = 1e-12;
+/// 2D cross products (gnomonic plane, dimensionless) below this fraction of the face's squared
+/// extent there count as collinear when ordering a face's polygon; such middle points lie on an
+/// edge arc and get no patch of their own. Relative, so that the test does not depend on the
+/// body's size: an absolute 1e-12 made every corner of a 0.5 mm float32 cylinder of 720 segments
+/// (gnomonic extent ~1e-3 at rho = 1 m, cross products ~1e-11) "collinear".
+constexpr double kPolygonCollinearTolerance = 1e-10;
 
 /// A member of the current face that would stop the rotation after a turn of at most this many
 /// co-sphericity tolerances (radians) is part of the current face, not of the next one.
@@ -173,16 +176,20 @@ class BallHullWrapper {
           planar[static_cast<std::size_t>(b)] - planar[static_cast<std::size_t>(o)];
       return oa.x() * ob.y() - oa.y() * ob.x();
     };
+    double extent2 = 0.0;
+    for (const Eigen::Vector2d& q : planar)
+      extent2 = std::max(extent2, (q - planar.front()).squaredNorm());
+    const double collinear = kPolygonCollinearTolerance * extent2;
     std::vector<int> chain(2 * order.size() + 1);
     std::size_t k = 0;
     for (int index : order) {
-      while (k >= 2 && cross(chain[k - 2], chain[k - 1], index) <= kPolygonCollinearTolerance)
+      while (k >= 2 && cross(chain[k - 2], chain[k - 1], index) <= collinear)
         --k;
       chain[k++] = index;
     }
     const std::size_t lower = k + 1;
     for (auto it = order.rbegin() + 1; it != order.rend(); ++it) {
-      while (k >= lower && cross(chain[k - 2], chain[k - 1], *it) <= kPolygonCollinearTolerance)
+      while (k >= lower && cross(chain[k - 2], chain[k - 1], *it) <= collinear)
         --k;
       chain[k++] = *it;
     }

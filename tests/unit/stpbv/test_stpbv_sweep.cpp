@@ -9,7 +9,7 @@
 //    rounding or duplicates.
 // StpBvSweep.BudgetedSubset runs 600 cases (up to 256 segments) in the default suite; the long
 // sweep (StpBvSweep.DISABLED_Long, run by the CTest test StpBvSweep.LongRun: `ctest -L long`)
-// runs CLEARANCE_SWEEP_CASES (default 10000).
+// runs CLEARANCE_SWEEP_CASES (default 10000) from seed CLEARANCE_SWEEP_FIRST_SEED (100000).
 
 #include <gtest/gtest.h>
 
@@ -191,7 +191,24 @@ TEST(StpBvSweep, LargeTorusSectionsKeepTheirPointsInside) {
   EXPECT_LE(t.worst_support, 1e-5);  // and within 1e-5 m of the double-precision STP-BV
 }
 
+TEST(StpBvSweep, MillimetreTessellationsOfManySegmentsBuild) {
+  // Four of six such cases of the long sweep (the other two, seeds 101259 and 100676, take 6-7 s
+  // each through the perturbation; the long sweep runs them): float32 cylinders and cones of
+  // 0.5-1.6 mm with 720-2000 segments. Their faces span ~1e-3 in the gnomonic plane, where an
+  // absolute collinearity tolerance of 1e-12 took every corner for a middle point ("fewer than 3
+  // corners") or let the faces miss their edges; the tolerance is now relative to the face's
+  // extent.
+  SweepTally t;
+  for (const unsigned seed : {100503u, 101082u, 101595u, 101928u})
+    runCase(makeCase(seed, 2000), t);
+  EXPECT_EQ(t.failed, 0);
+  EXPECT_LE(t.worst_depth, 1e-9);
+  EXPECT_LE(t.worst_support, 1e-5);
+}
+
 TEST(StpBvSweep, DISABLED_Long) {
   const char* env = std::getenv("CLEARANCE_SWEEP_CASES");
-  sweep(env ? std::atoi(env) : 10000, 2000, 100000);
+  const char* first = std::getenv("CLEARANCE_SWEEP_FIRST_SEED");  // to rerun one case
+  sweep(env ? std::atoi(env) : 10000, 2000,
+        first ? static_cast<unsigned>(std::strtoul(first, nullptr, 10)) : 100000u);
 }
