@@ -550,6 +550,66 @@ void buildPatches(const std::vector<Eigen::Vector3d>& p, double rho, const std::
       faces.begin(), faces.end(), [](const Face& f) { return f.polygon.size() > 3; }));
 }
 
+/// The ball hull of `candidates` (not collinear) with radius R - r, and its patches into `d`:
+/// the co-sphericity ladder, then the perturbation ladder for a solid set. False (with the
+/// reasons appended to `failures`) when neither closes the faces up.
+bool buildBallHull(const std::vector<Eigen::Vector3d>& candidates, double r, double R,
+                   const BoundingSphere& enclosing, const Eigen::Vector3d& plane_normal,
+                   StpBvDescription& d, StpBvBuildReport& report, std::string& failures) {
+  const double rho = R - r;
+  d.r = r;
+  d.R = R;
+  // Co-sphericity is judged with a relative tolerance; points co-spherical to about that
+  // tolerance could be judged differently from two faces, so retry with the next tolerance of
+  // the ladder when the faces do not close up.
+  const auto attempt = [&](const std::vector<Eigen::Vector3d>& vertices) {
+    for (const double tolerance : kBallHullToleranceLadder) {
+      try {
+        BallHullWrapper wrapper(vertices, rho, enclosing.center, plane_normal, tolerance);
+        wrapper.run();
+        d.big_spheres.clear();
+        d.tori.clear();
+        d.small_spheres.clear();
+        buildPatches(vertices, rho, wrapper.faces(), d, report);
+        if (tolerance != kBallHullToleranceLadder.front())
+          report.note += "co-sphericity tolerance " + str(tolerance) + " used. ";
+        return true;
+      } catch (const GeometryError& e) {
+        failures += std::string(" [") + e.what() + "]";
+      }
+    }
+    return false;
+  };
+  if (attempt(candidates)) return true;
+  if (!plane_normal.isZero()) return false;
+  // Near-ties no tolerance settles: general position by a bounded move (kPerturbationLadder).
+  double scale = enclosing.radius;
+  for (const Eigen::Vector3d& c : candidates)
+    scale = std::max(scale, c.lpNorm<Eigen::Infinity>());
+  for (const double fraction : kPerturbationLadder) {
+    const double eps = fraction * scale;
+    std::vector<Eigen::Vector3d> moved = candidates;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      // A fixed direction per vertex (golden-ratio sequence on the sphere): reproducible.
+      const double u = std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(i), 1.0);
+      const double w = std::fmod(0.5 + 0.7548776662466927 * static_cast<double>(i), 1.0);
+      const double z = 2.0 * u - 1.0, a = 2.0 * kPi * w, s = std::sqrt(1.0 - z * z);
+      moved[i] += eps * Eigen::Vector3d(s * std::cos(a), s * std::sin(a), z);
+    }
+    d.r = r + eps;
+    d.R = R + eps;
+    if (attempt(moved)) {
+      report.perturbation = eps;
+      report.note += "near-co-spherical points: hull vertices moved by at most " + str(eps) +
+                     " m into general position, r and R grown by as much. ";
+      return true;
+    }
+  }
+  d.r = r;
+  d.R = R;
+  return false;
+}
+
 }  // namespace
 
 StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& points,
@@ -591,7 +651,6 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
     R = enlarged;
   }
   report.R_used = R;
-  const double rho = R - options.r;
 
   StpBvDescription d;
   d.r = options.r;
@@ -600,7 +659,7 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
     d.small_spheres.push_back(StpBvSmallSphere{d.r, candidates.front(), {}});
     report.note += "single point: a sphere of radius r.";
   } else if (candidates.size() == 2) {
-    buildSpindle(candidates[0], candidates[1], rho, d);
+    buildSpindle(candidates[0], candidates[1], R - options.r, d);
     report.note += "collinear points: a spindle (two small spheres, two half tori).";
   } else {
     Eigen::Vector3d plane_normal = Eigen::Vector3d::Zero();
@@ -609,57 +668,20 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
       plane_normal =
           (candidates[1] - candidates[0]).cross(candidates[2] - candidates[0]).normalized();
     }
-    // Co-sphericity is judged with a relative tolerance; points co-spherical to about that
-    // tolerance could be judged differently from two faces, so retry with the next tolerance of
-    // the ladder when the faces do not close up.
     std::string failures;
-    const auto attempt = [&](const std::vector<Eigen::Vector3d>& vertices) {
-      for (const double tolerance : kBallHullToleranceLadder) {
-        try {
-          BallHullWrapper wrapper(vertices, rho, enclosing.center, plane_normal, tolerance);
-          wrapper.run();
-          d.big_spheres.clear();
-          d.tori.clear();
-          d.small_spheres.clear();
-          buildPatches(vertices, rho, wrapper.faces(), d, report);
-          if (tolerance != kBallHullToleranceLadder.front())
-            report.note += "co-sphericity tolerance " + str(tolerance) + " used. ";
-          return true;
-        } catch (const GeometryError& e) {
-          failures += std::string(" [") + e.what() + "]";
+    bool built = false;
+    for (const double nudge : kBigRadiusNudges) {
+      const double R_try = R * (1.0 + nudge);
+      if (buildBallHull(candidates, options.r, R_try, enclosing, plane_normal, d, report,
+                        failures)) {
+        built = true;
+        if (nudge > 0.0) {
+          report.R_used = R_try;
+          report.note += "no ladder closed the ball-hull faces up with R = " + str(R) +
+                         " m; built with R = " + str(R_try) +
+                         " m (kBigRadiusNudges: tighter, every point still at depth >= r). ";
         }
-      }
-      return false;
-    };
-    bool built = attempt(candidates);
-    if (!built && plane_normal.isZero()) {
-      // Near-ties no tolerance settles: general position by a bounded move (kPerturbationLadder).
-      double scale = enclosing.radius;
-      for (const Eigen::Vector3d& c : candidates)
-        scale = std::max(scale, c.lpNorm<Eigen::Infinity>());
-      for (const double fraction : kPerturbationLadder) {
-        const double eps = fraction * scale;
-        std::vector<Eigen::Vector3d> moved = candidates;
-        for (std::size_t i = 0; i < moved.size(); ++i) {
-          // A fixed direction per vertex (golden-ratio sequence on the sphere): reproducible.
-          const double u = std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(i), 1.0);
-          const double w = std::fmod(0.5 + 0.7548776662466927 * static_cast<double>(i), 1.0);
-          const double z = 2.0 * u - 1.0, a = 2.0 * kPi * w, s = std::sqrt(1.0 - z * z);
-          moved[i] += eps * Eigen::Vector3d(s * std::cos(a), s * std::sin(a), z);
-        }
-        d.r = options.r + eps;
-        d.R = R + eps;
-        if (attempt(moved)) {
-          report.perturbation = eps;
-          report.note += "near-co-spherical points: hull vertices moved by at most " + str(eps) +
-                         " m into general position, r and R grown by as much. ";
-          built = true;
-          break;
-        }
-      }
-      if (!built) {
-        d.r = options.r;
-        d.R = R;
+        break;
       }
     }
     if (!built) throw GeometryError("buildStpBv: the ball hull could not be built:" + failures);

@@ -206,6 +206,22 @@ TEST(StpBvSweep, MillimetreTessellationsOfManySegmentsBuild) {
   EXPECT_LE(t.worst_support, 1e-5);
 }
 
+TEST(StpBvSweep, ACapsuleThatNoLadderBuildsAtItsRBuildsTighter) {
+  // Long sweep seed 101918: a float32 16-segment capsule of 0.6 m fails at R = 1 m under every
+  // tolerance and perturbation; the build is retried with R grown (kBigRadiusNudges), which
+  // gives a tighter volume, and says so.
+  const SweepCase c = makeCase(101918u, 2000);
+  cg::StpBvBuildReport report;
+  cg::buildStpBv(c.rounded, cg::StpBvOptions{c.r, 1.0, true}, &report);
+  EXPECT_GT(report.R_used, 1.0);
+  EXPECT_NE(report.note.find("no ladder closed"), std::string::npos) << report.note;
+  SweepTally t;
+  runCase(c, t);  // contained at depth >= r, within 1e-5 m of the double-precision STP-BV at R
+  EXPECT_EQ(t.failed, 0);
+  EXPECT_LE(t.worst_depth, 1e-9);
+  EXPECT_LE(t.worst_support, 1e-5);
+}
+
 TEST(StpBvSweep, DISABLED_Long) {
   const char* env = std::getenv("CLEARANCE_SWEEP_CASES");
   const char* first = std::getenv("CLEARANCE_SWEEP_FIRST_SEED");  // to rerun one case

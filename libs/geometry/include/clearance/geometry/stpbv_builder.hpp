@@ -58,6 +58,16 @@ inline constexpr std::array<double, 3> kBallHullToleranceLadder{1e-10, 1e-12, 1e
 /// the note.
 inline constexpr std::array<double, 2> kPerturbationLadder{1e-6, 1e-5};
 
+/// When neither ladder above closes the faces up, the whole build is retried with R grown by
+/// these fractions. A float32 16-segment capsule of 0.6 m (long sweep seed 101918) fails at every
+/// R in 0.999-1.01 m under every tolerance and every perturbation up to 1e-3 (so not a near-tie
+/// of co-sphericity: three valid faces claim one edge; ball polyhedra need not have a simple
+/// graph, two vertices can be joined by two arcs, which the patch layout cannot hold) and builds
+/// at 1.02 m. A larger R gives a tighter volume (flatter faces) that still holds every point at
+/// depth >= r, never a looser one; that capsule's support moved by 3e-8 m. Reported in R_used
+/// and the note.
+inline constexpr std::array<double, 3> kBigRadiusNudges{0.0, 0.02, 0.05};
+
 /// The body is too large for R when its smallest enclosing radius reaches this fraction of
 /// rho = R - r: near rho the ball hull tends to a sphere of radius rho (faces become hemispheres)
 /// and the gift-wrapping becomes ill-conditioned. It was 0.95: the long sweep found float32 torus
