@@ -551,11 +551,13 @@ void buildPatches(const std::vector<Eigen::Vector3d>& p, double rho, const std::
 }
 
 /// The ball hull of `candidates` (not collinear) with radius R - r, and its patches into `d`:
-/// the co-sphericity ladder, then the perturbation ladder for a solid set. False (with the
-/// reasons appended to `failures`) when neither closes the faces up.
+/// the co-sphericity ladder, on the points as given or (`perturb`, solid sets only) moved by
+/// the perturbation ladder. False (with the reasons appended to `failures`) when no rung closes
+/// the faces up.
 bool buildBallHull(const std::vector<Eigen::Vector3d>& candidates, double r, double R,
                    const BoundingSphere& enclosing, const Eigen::Vector3d& plane_normal,
-                   StpBvDescription& d, StpBvBuildReport& report, std::string& failures) {
+                   bool perturb, StpBvDescription& d, StpBvBuildReport& report,
+                   std::string& failures) {
   const double rho = R - r;
   d.r = r;
   d.R = R;
@@ -580,7 +582,7 @@ bool buildBallHull(const std::vector<Eigen::Vector3d>& candidates, double r, dou
     }
     return false;
   };
-  if (attempt(candidates)) return true;
+  if (!perturb) return attempt(candidates);
   if (!plane_normal.isZero()) return false;
   // Near-ties no tolerance settles: general position by a bounded move (kPerturbationLadder).
   double scale = enclosing.radius;
@@ -668,21 +670,27 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
       plane_normal =
           (candidates[1] - candidates[0]).cross(candidates[2] - candidates[0]).normalized();
     }
+    // The points as given at R, then at the grown R of kBigRadiusNudges (on float32 rings that
+    // moves the support far less than a perturbation does), then perturbed at each R.
     std::string failures;
     bool built = false;
-    for (const double nudge : kBigRadiusNudges) {
-      const double R_try = R * (1.0 + nudge);
-      if (buildBallHull(candidates, options.r, R_try, enclosing, plane_normal, d, report,
-                        failures)) {
+    for (const bool perturb : {false, true}) {
+      for (const double nudge : kBigRadiusNudges) {
+        const double R_try = R * (1.0 + nudge);
+        if (!buildBallHull(candidates, options.r, R_try, enclosing, plane_normal, perturb, d,
+                           report, failures))
+          continue;
         built = true;
         if (nudge > 0.0) {
           report.R_used = R_try;
-          report.note += "no ladder closed the ball-hull faces up with R = " + str(R) +
-                         " m; built with R = " + str(R_try) +
-                         " m (kBigRadiusNudges: tighter, every point still at depth >= r). ";
+          report.note +=
+              "no co-sphericity tolerance closed the ball-hull faces up with R = " + str(R) +
+              " m; built with R = " + str(R_try) +
+              " m (kBigRadiusNudges: tighter, every point still at depth >= r). ";
         }
         break;
       }
+      if (built) break;
     }
     if (!built) throw GeometryError("buildStpBv: the ball hull could not be built:" + failures);
   }

@@ -214,7 +214,7 @@ TEST(StpBvSweep, ACapsuleThatNoLadderBuildsAtItsRBuildsTighter) {
   cg::StpBvBuildReport report;
   cg::buildStpBv(c.rounded, cg::StpBvOptions{c.r, 1.0, true}, &report);
   EXPECT_GT(report.R_used, 1.0);
-  EXPECT_NE(report.note.find("no ladder closed"), std::string::npos) << report.note;
+  EXPECT_NE(report.note.find("built with R ="), std::string::npos) << report.note;
   SweepTally t;
   runCase(c, t);  // contained at depth >= r, within 1e-5 m of the double-precision STP-BV at R
   EXPECT_EQ(t.failed, 0);

@@ -53,10 +53,12 @@ inline constexpr std::array<double, 3> kBallHullToleranceLadder{1e-10, 1e-12, 1e
 /// next), the hull vertices are moved by ε = fraction × (their largest coordinate magnitude, at
 /// least the enclosing radius), each in a fixed pseudo-random direction, which puts them in
 /// general position, and r and R grow by ε (rho unchanged). The volume then still contains every
-/// input point and h ≥ h_hull + r holds; its support moves by at most 2ε (6e-6 m for a link
-/// 0.3 m from its origin at the first fraction). Reported in StpBvBuildReport::perturbation and
-/// the note.
-inline constexpr std::array<double, 2> kPerturbationLadder{1e-6, 1e-5};
+/// input point and h ≥ h_hull + r holds; its support moves by about 2ε (6e-7 m for a link
+/// 0.3 m from its origin at the first fraction). The 3e-6 rung: a float32 2000-segment cylinder
+/// of 0.2 m (long sweep seed 100209) needed more than 1e-6, and at 1e-5 its support moved by
+/// 1.4e-5 m, beyond the 1e-5 m the sweep allows; at 3e-6 it moves by 4.1e-6 m. Reported in
+/// StpBvBuildReport::perturbation and the note.
+inline constexpr std::array<double, 3> kPerturbationLadder{1e-6, 3e-6, 1e-5};
 
 /// When neither ladder above closes the faces up, the whole build is retried with R grown by
 /// these fractions. A float32 16-segment capsule of 0.6 m (long sweep seed 101918) fails at every
