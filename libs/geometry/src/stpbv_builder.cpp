@@ -670,27 +670,27 @@ StpBvDescription buildStpBvDescription(const std::vector<Eigen::Vector3d>& point
       plane_normal =
           (candidates[1] - candidates[0]).cross(candidates[2] - candidates[0]).normalized();
     }
-    // The points as given at R, then at the grown R of kBigRadiusNudges (on float32 rings that
-    // moves the support far less than a perturbation does), then perturbed at each R.
+    // At R: the points as given, then perturbed; only when neither builds, the same at the grown
+    // R of kBigRadiusNudges (tried before the perturbation, the grown R moved the support of 25
+    // of the sweep's first 9000 cases by more than 1e-5 m, up to 1.3 mm).
     std::string failures;
     bool built = false;
-    for (const bool perturb : {false, true}) {
-      for (const double nudge : kBigRadiusNudges) {
-        const double R_try = R * (1.0 + nudge);
-        if (!buildBallHull(candidates, options.r, R_try, enclosing, plane_normal, perturb, d,
-                           report, failures))
-          continue;
-        built = true;
-        if (nudge > 0.0) {
-          report.R_used = R_try;
-          report.note +=
-              "no co-sphericity tolerance closed the ball-hull faces up with R = " + str(R) +
-              " m; built with R = " + str(R_try) +
-              " m (kBigRadiusNudges: tighter, every point still at depth >= r). ";
-        }
-        break;
+    for (const double nudge : kBigRadiusNudges) {
+      const double R_try = R * (1.0 + nudge);
+      for (const bool perturb : {false, true}) {
+        built = buildBallHull(candidates, options.r, R_try, enclosing, plane_normal, perturb, d,
+                              report, failures);
+        if (built) break;
       }
-      if (built) break;
+      if (!built) continue;
+      if (nudge > 0.0) {
+        report.R_used = R_try;
+        report.note +=
+            "the ball-hull faces did not close up at R = " + str(R) +
+            " m under any co-sphericity tolerance or perturbation; built with R = " + str(R_try) +
+            " m (kBigRadiusNudges: tighter, every point still at depth >= r). ";
+      }
+      break;
     }
     if (!built) throw GeometryError("buildStpBv: the ball hull could not be built:" + failures);
   }

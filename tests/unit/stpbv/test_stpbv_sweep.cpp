@@ -180,11 +180,11 @@ TEST(StpBvSweep, BudgetedSubset) {
 }
 
 TEST(StpBvSweep, LargeTorusSectionsKeepTheirPointsInside) {
-  // Two cases of the long sweep: float32 torus sections of 1.7-1.8 m with R = 1 m (enclosing
-  // radius 0.87-0.9 rho). Built with that R they left points up to 0.49 m outside; R is now
-  // enlarged from 0.8 rho (kMaxEnclosingRadiusFraction).
+  // Three cases of the long sweep: float32 torus sections of 1.7-1.8 m with R = 1 m (enclosing
+  // radius 0.87-0.9 rho), and a 16-segment one at 0.79 rho. Built with that R they left points
+  // up to 0.49 m outside; R is now enlarged from 0.7 rho (kMaxEnclosingRadiusFraction).
   SweepTally t;
-  for (const unsigned seed : {100799u, 101278u})
+  for (const unsigned seed : {100799u, 101278u, 102833u})
     runCase(makeCase(seed, 2000), t);
   EXPECT_EQ(t.failed, 0);
   EXPECT_LE(t.worst_depth, 1e-9);    // every point at depth >= r

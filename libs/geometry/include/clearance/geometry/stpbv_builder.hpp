@@ -72,10 +72,11 @@ inline constexpr std::array<double, 3> kBigRadiusNudges{0.0, 0.02, 0.05};
 
 /// The body is too large for R when its smallest enclosing radius reaches this fraction of
 /// rho = R - r: near rho the ball hull tends to a sphere of radius rho (faces become hemispheres)
-/// and the gift-wrapping becomes ill-conditioned. It was 0.95: the long sweep found float32 torus
-/// sections at 0.87-0.9 rho (1.7-1.8 m with R = 1 m) whose STP-BV left points up to 0.49 m
-/// outside, and at 0.8 both build right (a larger R is tighter, not looser: flatter faces).
-inline constexpr double kMaxEnclosingRadiusFraction = 0.8;
+/// and the gift-wrapping becomes ill-conditioned. It was 0.95, then 0.8: the long sweep found
+/// float32 torus sections at 0.87-0.9 rho (1.7-1.8 m with R = 1 m) whose STP-BV left points up
+/// to 0.49 m outside, then a 16-segment one at 0.79 rho (seed 102833) with points 0.12 m outside;
+/// at 0.7 all three build right (a larger R is tighter, not looser: flatter faces).
+inline constexpr double kMaxEnclosingRadiusFraction = 0.7;
 
 /// A body too large for R gets R := r + kEnlargedRhoFactor × (smallest enclosing radius).
 inline constexpr double kEnlargedRhoFactor = 1.5;
