@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <iostream>
 #include <random>
 #include <string>
@@ -173,6 +174,17 @@ void sweep(int cases, int max_segments, unsigned first_seed) {
   EXPECT_EQ(t.failed, 0);
 }
 
+/// Cases of the long sweep kept as regression tests: each builds, holds every point at depth >= r
+/// and stays within 1e-5 m of the double-precision STP-BV.
+void expectCasesHold(std::initializer_list<unsigned> seeds) {
+  SweepTally t;
+  for (const unsigned seed : seeds)
+    runCase(makeCase(seed, 2000), t);
+  EXPECT_EQ(t.failed, 0);
+  EXPECT_LE(t.worst_depth, 1e-9);
+  EXPECT_LE(t.worst_support, 1e-5);
+}
+
 }  // namespace
 
 TEST(StpBvSweep, BudgetedSubset) {
@@ -183,12 +195,7 @@ TEST(StpBvSweep, LargeTorusSectionsKeepTheirPointsInside) {
   // Three cases of the long sweep: float32 torus sections of 1.7-1.8 m with R = 1 m (enclosing
   // radius 0.87-0.9 rho), and a 16-segment one at 0.79 rho. Built with that R they left points
   // up to 0.49 m outside; R is now enlarged from 0.7 rho (kMaxEnclosingRadiusFraction).
-  SweepTally t;
-  for (const unsigned seed : {100799u, 101278u, 102833u})
-    runCase(makeCase(seed, 2000), t);
-  EXPECT_EQ(t.failed, 0);
-  EXPECT_LE(t.worst_depth, 1e-9);    // every point at depth >= r
-  EXPECT_LE(t.worst_support, 1e-5);  // and within 1e-5 m of the double-precision STP-BV
+  expectCasesHold({100799u, 101278u, 102833u});
 }
 
 TEST(StpBvSweep, MillimetreTessellationsOfManySegmentsBuild) {
@@ -198,12 +205,7 @@ TEST(StpBvSweep, MillimetreTessellationsOfManySegmentsBuild) {
   // absolute collinearity tolerance of 1e-12 took every corner for a middle point ("fewer than 3
   // corners") or let the faces miss their edges; the tolerance is now relative to the face's
   // extent.
-  SweepTally t;
-  for (const unsigned seed : {100503u, 101082u, 101595u, 101928u})
-    runCase(makeCase(seed, 2000), t);
-  EXPECT_EQ(t.failed, 0);
-  EXPECT_LE(t.worst_depth, 1e-9);
-  EXPECT_LE(t.worst_support, 1e-5);
+  expectCasesHold({100503u, 101082u, 101595u, 101928u});
 }
 
 TEST(StpBvSweep, ACapsuleThatNoLadderBuildsAtItsRBuildsTighter) {
@@ -215,11 +217,7 @@ TEST(StpBvSweep, ACapsuleThatNoLadderBuildsAtItsRBuildsTighter) {
   cg::buildStpBv(c.rounded, cg::StpBvOptions{c.r, 1.0, true}, &report);
   EXPECT_GT(report.R_used, 1.0);
   EXPECT_NE(report.note.find("built with R ="), std::string::npos) << report.note;
-  SweepTally t;
-  runCase(c, t);  // contained at depth >= r, within 1e-5 m of the double-precision STP-BV at R
-  EXPECT_EQ(t.failed, 0);
-  EXPECT_LE(t.worst_depth, 1e-9);
-  EXPECT_LE(t.worst_support, 1e-5);
+  expectCasesHold({101918u});
 }
 
 TEST(StpBvSweep, DISABLED_Long) {
