@@ -15,6 +15,8 @@
 #include <sstream>
 #include <thread>
 
+#include "shm_clean.hpp"
+
 extern char** environ;
 
 namespace clearance::cli {
@@ -40,7 +42,9 @@ Launcher::Launcher(LaunchOptions options) : options_(std::move(options)), bin_di
     procs_.push_back(Proc{s, (std::filesystem::path(options_.logs) / (s + ".log")).string()});
 }
 
-Launcher::~Launcher() { stopAll(); }
+Launcher::~Launcher() {
+  stopAll();
+}
 
 std::string Launcher::logPath(const std::string& service) const {
   for (const Proc& p : procs_)
@@ -77,8 +81,8 @@ void Launcher::spawn(Proc& p) {
     p.pid = -1;
     p.running = false;
     p.status = 127 << 8;
-    std::ofstream(p.log, std::ios::app) << "launch: could not start " << path << ": "
-                                        << std::strerror(rc) << "\n";
+    std::ofstream(p.log, std::ios::app)
+        << "launch: could not start " << path << ": " << std::strerror(rc) << "\n";
     return;
   }
   p.running = true;
@@ -186,6 +190,17 @@ void Launcher::stopAll() {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
+  }
+  // A service killed by a signal did not close its shared memory, nor its peers' ports it
+  // had opened: once all have stopped, clean what no live process uses (shm_clean.hpp).
+  bool crashed = false;
+  for (const Proc& p : procs_)
+    crashed = crashed || (p.pid > 0 && WIFSIGNALED(p.status));
+  if (crashed && !shm_cleaned_) {
+    shm_cleaned_ = true;
+    const ShmCleanResult r = cleanFastDdsShm();
+    std::cerr << "launch: a service crashed; shared memory cleaned (" << r.orphan_ports.size()
+              << " orphan ports, `fastdds shm clean` exit " << r.fastdds_exit_code << ")\n";
   }
 }
 

@@ -12,11 +12,11 @@
 namespace clearance::cli {
 
 struct LaunchOptions {
-  std::string config;          ///< absolute deployment path
-  std::optional<int> domain;   ///< --domain
-  std::string scenario;        ///< --scenario for the sequencer
-  double timeout_s = 120.0;    ///< for all four READY lines
-  std::string logs;            ///< folder of the services' logs
+  std::string config;         ///< absolute deployment path
+  std::optional<int> domain;  ///< --domain
+  std::string scenario;       ///< --scenario for the sequencer
+  double timeout_s = 120.0;   ///< for all four READY lines
+  std::string logs;           ///< folder of the services' logs
 };
 
 class Launcher {
@@ -34,7 +34,8 @@ class Launcher {
   /// The index of a service that exited, if any (reaped).
   std::optional<int> deadService();
   std::string describeExit(int index) const;
-  /// SIGTERM to each running service, SIGKILL after 5 s; reaps them.
+  /// SIGTERM to each running service, SIGKILL after 5 s; reaps them. When one was killed by a
+  /// signal, cleans the shared memory (cleanFastDdsShm) once all have stopped.
   void stopAll();
   std::string logPath(const std::string& service) const;
   pid_t pid(int index) const { return procs_[static_cast<std::size_t>(index)].pid; }
@@ -53,6 +54,7 @@ class Launcher {
   LaunchOptions options_;
   std::string bin_dir_;
   std::vector<Proc> procs_;
+  bool shm_cleaned_ = false;  ///< after a crash, once
 };
 
 }  // namespace clearance::cli

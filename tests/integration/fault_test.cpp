@@ -1,7 +1,7 @@
 // Real faults in the distributed run: a service killed with SIGKILL, no clean exit.
 //  - the controller dies while the hand moves: robot-state coasts to rest, each state's velocity
 //    at most q̈_max·dt from the previous one, never NaN; Fast DDS's shared memory the dead
-//    process left is cleaned by `fastdds shm clean`.
+//    process left is cleaned by `clearance shm clean` (`fastdds shm clean` + orphan ports).
 //  - robot-state dies: the controller's status reports no_state within 3 of its periods (+1).
 //  - proximity dies mid-motion: the command ramps to zero, each step <= q̈_max·dt; restarted, the
 //    motion resumes from rest, each step <= q̈_max·dt.
@@ -29,16 +29,34 @@ std::int64_t nowNs() {
 class Faults : public ::testing::Test {
  protected:
   void SetUp() override { shm_before_ = testing::fastddsShmNames(); }
-  void TearDown() override { testing::runCommand("fastdds shm clean"); }
+  void TearDown() override { testing::runCommand(testing::cli() + " shm clean"); }
 
-  /// After every process of the test ended and `fastdds shm clean` ran: what is left of the
-  /// test. A file is the test's when it is new since SetUp and no live process maps it (the
-  /// host may run other DDS processes meanwhile). Fast DDS 2.9 leaves one kind behind: a port
-  /// the killed process had opened to send to (its peers' listening ports) keeps the dead
-  /// sender's reference, so its owner's clean exit does not unlink it, and without its _el lock
-  /// file `fastdds shm clean` never finds it. Those, and only those, are tolerated (and printed).
+  /// After every process of the test ended: `clearance shm clean` (what the launcher runs after
+  /// a crash) leaves no Fast DDS file of the test behind. A file is the test's when it is new
+  /// since SetUp and no live process maps it (the host may run other DDS processes meanwhile).
+  /// Fast DDS 2.9 leaves one kind that `fastdds shm clean` alone cannot see: a port the killed
+  /// process had opened to send to (a survivor's listening port) keeps the dead sender's
+  /// reference, so its owner's clean exit removes its _el lock file but not the port. Those must
+  /// be reported as orphans, and be gone with everything else of the test.
   void expectShmCleaned(const std::set<std::string>& victim_mapped) {
-    testing::runCommand("fastdds shm clean");
+    const auto unlocked_survivor_ports = [&] {
+      std::set<std::string> out;
+      for (const std::string& f : testing::fastddsShmNames())
+        if (f.rfind("fastrtps_port", 0) == 0 && f.find('_', 13) == std::string::npos &&
+            victim_mapped.count(f) && !shm_before_.count(f) &&
+            !std::filesystem::exists("/dev/shm/" + f + "_el"))
+          out.insert(f);
+      return out;
+    }();
+    const auto run = testing::runCommand(testing::cli() + " shm clean --json", true);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const auto lines = testing::jsonLines(run.output);
+    ASSERT_EQ(lines.size(), 1u) << run.output;
+    std::set<std::string> reported;
+    for (const auto& p : lines[0]["orphan_ports"])
+      reported.insert(p.get<std::string>());
+    for (const auto& f : unlocked_survivor_ports)
+      EXPECT_TRUE(reported.count(f)) << f << " has no _el lock but was not reported as an orphan";
     std::set<std::string> live;
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
@@ -47,21 +65,15 @@ class Faults : public ::testing::Test {
       for (const auto& f : testing::mappedShmFiles(std::stoi(pid)))
         live.insert(f);
     }
-    int tolerated = 0;
+    int left = 0;
     for (const std::string& f : testing::fastddsShmNames()) {
       if (shm_before_.count(f) || live.count(f)) continue;
-      std::string port = f;
-      if (port.rfind("sem.", 0) == 0) port = port.substr(4, port.size() - 4 - 6);  // _mutex
-      const bool leaked_port = port.rfind("fastrtps_port", 0) == 0 && victim_mapped.count(port) &&
-                               !std::filesystem::exists("/dev/shm/" + port + "_el");
-      if (leaked_port) {
-        ++tolerated;
-        std::cout << "[ shm ] left by Fast DDS after the kill (no _el lock): " << f << "\n";
-      } else {
-        ADD_FAILURE() << "/dev/shm/" << f << " is left after `fastdds shm clean`";
-      }
+      ++left;
+      ADD_FAILURE() << "/dev/shm/" << f << " is left after `clearance shm clean`";
     }
-    std::cout << "[ shm ] " << tolerated << " port files the kill left, none else\n";
+    std::cout << "[ shm ] " << unlocked_survivor_ports.size()
+              << " survivor ports without their lock after the kill, " << reported.size()
+              << " orphans cleaned, " << left << " test files left\n";
   }
 
   std::set<std::string> shm_before_;
@@ -171,7 +183,7 @@ TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
     services.allRunning(dead);
     EXPECT_EQ(dead, "controller ");
   }
-  // The services stopped; the dead controller's segments are what `fastdds shm clean` removes.
+  // The services stopped; the dead controller's segments are what `clearance shm clean` removes.
   expectShmCleaned(victim_mapped);
 }
 
@@ -281,79 +293,85 @@ TEST_F(Faults, ProximityKilledMidMotionStopsSmoothlyAndResumesWhenRestarted) {
   const int domain = testing::testDomain(36);
   const std::string deployment = testing::sourceDir() + "/config/deployments/humanoid.yaml";
   const std::string dir = testing::makeTempDir("fault-proximity");
-  Services services(domain, deployment, testing::writeHoldScenario(dir), dir);
-  std::string why;
-  ASSERT_TRUE(services.startAll(why)) << why;
-  ASSERT_TRUE(services.waitAlive(why)) << why;
-  const std::string env = testing::shellEnv(domain), cli = testing::cli();
-  testing::Child watch;
-  const std::string log = dir + "/commands.jsonl";
-  ASSERT_TRUE(watch.start({cli, "echo", "joint_command", "--config", deployment, "--timeout", "12"},
-                          domain, log));
-  ASSERT_TRUE(waitLines(log, 1, std::chrono::seconds(5))) << "no joint_command";
-  // A slow reach that is still going when proximity dies, and after it comes back.
-  const auto reach = testing::runCommand(
-      env + cli + " pub task push --config " + deployment +
-          " --spec '{\"name\":\"reach\",\"type\":\"position\",\"frame\":\"right_gripper\","
-          "\"level\":2,\"gain\":0.5,\"target\":{\"offset\":[0.2,0,0.15]}}'",
-      true);
-  ASSERT_EQ(reach.exit_code, 0) << reach.output;
-  ASSERT_TRUE(waitMoving(log, 0.05, std::chrono::seconds(3))) << "the robot never moved";
-  const std::int64_t kill_ns = nowNs();
-  services.kill9("proximity");
-  // Stale proximity frames: the controller ramps to zero within the stop ramp (0.1 s, or longer
-  // for the fastest joint: at most 0.33 · its limit / q̈_max) and holds.
-  bool held = false;
-  std::int64_t held_ns = 0;
-  for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(3);
-       !held && testing::SteadyClock::now() < deadline;) {
-    const auto lines = testing::jsonLines(testing::readFile(log));
-    if (!lines.empty() && lines.back()["stamp_ns"].get<std::int64_t>() > kill_ns &&
-        maxAbs(lines.back()["v"]) == 0.0) {
-      held = true;
-      held_ns = lines.back()["stamp_ns"].get<std::int64_t>();
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::set<std::string> victim_mapped;
+  {
+    Services services(domain, deployment, testing::writeHoldScenario(dir), dir);
+    std::string why;
+    ASSERT_TRUE(services.startAll(why)) << why;
+    ASSERT_TRUE(services.waitAlive(why)) << why;
+    const std::string env = testing::shellEnv(domain), cli = testing::cli();
+    testing::Child watch;
+    const std::string log = dir + "/commands.jsonl";
+    ASSERT_TRUE(watch.start(
+        {cli, "echo", "joint_command", "--config", deployment, "--timeout", "12"}, domain, log));
+    ASSERT_TRUE(waitLines(log, 1, std::chrono::seconds(5))) << "no joint_command";
+    // A slow reach that is still going when proximity dies, and after it comes back.
+    const auto reach = testing::runCommand(
+        env + cli + " pub task push --config " + deployment +
+            " --spec '{\"name\":\"reach\",\"type\":\"position\",\"frame\":\"right_gripper\","
+            "\"level\":2,\"gain\":0.5,\"target\":{\"offset\":[0.2,0,0.15]}}'",
+        true);
+    ASSERT_EQ(reach.exit_code, 0) << reach.output;
+    ASSERT_TRUE(waitMoving(log, 0.05, std::chrono::seconds(3))) << "the robot never moved";
+    const std::int64_t kill_ns = nowNs();
+    victim_mapped = testing::mappedShmFiles(services.pid("proximity"));
+    services.kill9("proximity");
+    // Stale proximity frames: the controller ramps to zero within the stop ramp (0.1 s, or longer
+    // for the fastest joint: at most 0.33 · its limit / q̈_max) and holds.
+    bool held = false;
+    std::int64_t held_ns = 0;
+    for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(3);
+         !held && testing::SteadyClock::now() < deadline;) {
+      const auto lines = testing::jsonLines(testing::readFile(log));
+      if (!lines.empty() && lines.back()["stamp_ns"].get<std::int64_t>() > kill_ns &&
+          maxAbs(lines.back()["v"]) == 0.0) {
+        held = true;
+        held_ns = lines.back()["stamp_ns"].get<std::int64_t>();
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
     }
+    ASSERT_TRUE(held) << "the command never reached zero after proximity died";
+    const double stop_s = static_cast<double>(held_ns - kill_ns) * 1e-9;
+    // Restart: frames again, and the controller resumes from rest through the transition law.
+    ASSERT_TRUE(services.start("proximity", why)) << why;
+    const std::int64_t restart_ns = nowNs();
+    bool resumed = false;
+    for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(5);
+         !resumed && testing::SteadyClock::now() < deadline;) {
+      const auto lines = testing::jsonLines(testing::readFile(log));
+      if (!lines.empty() && lines.back()["stamp_ns"].get<std::int64_t>() > restart_ns &&
+          maxAbs(lines.back()["v"]) > 0.01)
+        resumed = true;
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_TRUE(resumed) << "no motion after proximity came back";
+    // Record 60 more commands of the resumption.
+    ASSERT_TRUE(waitLines(log,
+                          static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 60,
+                          std::chrono::seconds(3)));
+    watch.stop();
+    const auto commands = testing::jsonLines(testing::readFile(log));
+    const CommandSteps stop = commandSteps(commands, kill_ns, restart_ns);
+    const CommandSteps resume = commandSteps(commands, restart_ns, nowNs());
+    const double bound = kMaxAcceleration * kDt + 1e-9;
+    std::cout << "[ fault ] proximity killed: command at zero " << stop_s << " s later ("
+              << stop.steps << " steps, largest " << stop.worst
+              << " rad/s); resumed with steps up to " << resume.worst << " rad/s over "
+              << resume.steps << " steps\n";
+    EXPECT_FALSE(stop.nan);
+    EXPECT_FALSE(resume.nan);
+    EXPECT_GT(stop.steps, 10);
+    EXPECT_LE(stop.worst, bound);
+    EXPECT_LE(stop_s, 0.5);  // the ramp (at most 0.33 of the fastest limit / q̈_max) + detection
+    EXPECT_GT(resume.steps, 10);
+    EXPECT_LE(resume.worst, bound);
+    std::string dead;
+    EXPECT_TRUE(services.allRunning(dead)) << dead;
   }
-  ASSERT_TRUE(held) << "the command never reached zero after proximity died";
-  const double stop_s = static_cast<double>(held_ns - kill_ns) * 1e-9;
-  // Restart: frames again, and the controller resumes from rest through the transition law.
-  ASSERT_TRUE(services.start("proximity", why)) << why;
-  const std::int64_t restart_ns = nowNs();
-  bool resumed = false;
-  for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(5);
-       !resumed && testing::SteadyClock::now() < deadline;) {
-    const auto lines = testing::jsonLines(testing::readFile(log));
-    if (!lines.empty() && lines.back()["stamp_ns"].get<std::int64_t>() > restart_ns &&
-        maxAbs(lines.back()["v"]) > 0.01)
-      resumed = true;
-    else
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(resumed) << "no motion after proximity came back";
-  // Record 60 more commands of the resumption.
-  ASSERT_TRUE(waitLines(log,
-                        static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 60,
-                        std::chrono::seconds(3)));
-  watch.stop();
-  const auto commands = testing::jsonLines(testing::readFile(log));
-  const CommandSteps stop = commandSteps(commands, kill_ns, restart_ns);
-  const CommandSteps resume = commandSteps(commands, restart_ns, nowNs());
-  const double bound = kMaxAcceleration * kDt + 1e-9;
-  std::cout << "[ fault ] proximity killed: command at zero " << stop_s << " s later ("
-            << stop.steps << " steps, largest " << stop.worst
-            << " rad/s); resumed with steps up to " << resume.worst << " rad/s over "
-            << resume.steps << " steps\n";
-  EXPECT_FALSE(stop.nan);
-  EXPECT_FALSE(resume.nan);
-  EXPECT_GT(stop.steps, 10);
-  EXPECT_LE(stop.worst, bound);
-  EXPECT_LE(stop_s, 0.5);  // the ramp (at most 0.33 of the fastest limit / q̈_max) + detection
-  EXPECT_GT(resume.steps, 10);
-  EXPECT_LE(resume.worst, bound);
-  std::string dead;
-  EXPECT_TRUE(services.allRunning(dead)) << dead;
+  // The services stopped; the killed proximity's and the restarted one's files must be gone.
+  expectShmCleaned(victim_mapped);
 }
 
 }  // namespace

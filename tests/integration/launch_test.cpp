@@ -10,15 +10,20 @@
 // A second run has another DDS app send malformed task commands (NaN, infinity, unknown names,
 // levels and gains out of range, a duplicate) and an obstacle with a non-unit quaternion
 // mid-motion: each is refused with its reason, and the run still follows the clean one.
+// A third has the controller killed with SIGKILL: the launcher reports it, stops the others
+// and cleans the shared memory, so that none of the run's Fast DDS files is left.
 // Each test runs on its own DDS domain with the loopback profiles (config/qos/test.xml) and
 // cleans Fast DDS's shared memory afterwards.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "service_harness.hpp"
 
@@ -196,8 +201,68 @@ void expectFollowsSim(const std::string& out) {
 
 class Launch : public ::testing::Test {
  protected:
-  void TearDown() override { testing::runCommand("fastdds shm clean"); }
+  void TearDown() override { testing::runCommand(testing::cli() + " shm clean"); }
 };
+
+/// The pid of `parent`'s child whose program is `program` (read from /proc), or -1.
+pid_t childPid(pid_t parent, const std::string& program) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != parent) continue;
+    std::ifstream cmdline(e.path() / "cmdline");
+    std::string argv0;
+    std::getline(cmdline, argv0, '\0');
+    if (std::filesystem::path(argv0).filename() == program) return std::stoi(pid);
+  }
+  return -1;
+}
+
+TEST_F(Launch, ACrashedServiceStopsTheOthersAndItsSharedMemoryIsCleaned) {
+  const int domain = testing::testDomain(38);
+  const std::string dir = testing::makeTempDir("launch-crash");
+  const auto shm_before = testing::fastddsShmNames();
+  testing::Child launch;
+  ASSERT_TRUE(launch.start({testing::cli(), "launch", "--config", deploymentPath(), "--scenario",
+                            testing::writeHoldScenario(dir), "--timeout", "120"},
+                           domain, dir + "/launch.log"));
+  for (auto deadline = testing::SteadyClock::now() + std::chrono::seconds(120);
+       testing::readFile(dir + "/launch.log").find("all four services ready") == std::string::npos;
+       std::this_thread::sleep_for(std::chrono::milliseconds(20)))
+    ASSERT_TRUE(testing::SteadyClock::now() < deadline && launch.running())
+        << testing::readFile(dir + "/launch.log");
+  // A second of 200 Hz traffic, so that the controller has opened its peers' ports.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const pid_t controller = childPid(launch.pid(), "clearance-controller");
+  ASSERT_GT(controller, 0) << "no clearance-controller child of the launcher";
+  ASSERT_EQ(::kill(controller, SIGKILL), 0);
+  const int code = launch.wait(std::chrono::seconds(30));
+  const std::string log = testing::readFile(dir + "/launch.log");
+  EXPECT_EQ(code, 1) << log;
+  EXPECT_NE(log.find("clearance-controller was killed by signal 9"), std::string::npos) << log;
+  EXPECT_NE(log.find("shared memory cleaned"), std::string::npos) << log;
+  // Every Fast DDS file of the run is gone: what is left is older, or some live process's.
+  std::set<std::string> live;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    for (const auto& f : testing::mappedShmFiles(std::stoi(pid)))
+      live.insert(f);
+  }
+  for (const std::string& f : testing::fastddsShmNames())
+    EXPECT_TRUE(shm_before.count(f) || live.count(f)) << "/dev/shm/" << f << " is left\n" << log;
+}
 
 TEST_F(Launch, BallScenarioAsFourProcessesFollowsTheInProcessRun) {
   const std::string out = testing::makeTempDir("launch-ball");

@@ -18,7 +18,8 @@ using testing::Services;
 
 class ObstacleWorld : public ::testing::Test {
  protected:
-  void TearDown() override { testing::runCommand("fastdds shm clean"); }
+  // proximity is killed with SIGKILL: its peers' ports keep its reference (shm_clean.hpp).
+  void TearDown() override { testing::runCommand(testing::cli() + " shm clean"); }
 };
 
 struct ObstacleView {

@@ -15,3 +15,8 @@ add_dependencies(clearance_model_cli_test clearance)
 clearance_add_gtest(clearance_proximity_cli_test SOURCES proximity_cli_test.cpp
   LIBS clearance_proximity nlohmann_json::nlohmann_json)
 add_dependencies(clearance_proximity_cli_test clearance)
+
+# `clearance shm clean`: orphan Fast DDS ports removed, ports in use kept.
+clearance_add_gtest(clearance_shm_clean_cli_test SOURCES shm_clean_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(clearance_shm_clean_cli_test clearance)
