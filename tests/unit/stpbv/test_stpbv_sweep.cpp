@@ -220,6 +220,20 @@ TEST(StpBvSweep, ACapsuleThatNoLadderBuildsAtItsRBuildsTighter) {
   expectCasesHold({101918u});
 }
 
+TEST(StpBvSweep, PerturbedTessellationsStayWithinTheSupportBound) {
+  // The two cases the whole 10^4-case long sweep left beyond 1e-5 m in support: float32
+  // 2000-segment cylinder (0.16 m, seed 104110) and cone (0.15 m, seed 109671). Both fail below
+  // the 1e-5 perturbation rung of the old ladder {1e-6, 3e-6, 1e-5} and moved 1.18e-5 and
+  // 1.003e-5 m there; the 2e-6 and 5e-6 rungs keep them within 5e-6 m.
+  for (const unsigned seed : {104110u, 109671u}) {
+    const SweepCase c = makeCase(seed, 2000);
+    cg::StpBvBuildReport report;
+    cg::buildStpBv(c.rounded, cg::StpBvOptions{c.r, 1.0, true}, &report);
+    EXPECT_GT(report.perturbation, 0.0) << "seed " << seed << " built unperturbed";
+  }
+  expectCasesHold({104110u, 109671u});
+}
+
 TEST(StpBvSweep, DISABLED_Long) {
   const char* env = std::getenv("CLEARANCE_SWEEP_CASES");
   const char* first = std::getenv("CLEARANCE_SWEEP_FIRST_SEED");  // to rerun one case

@@ -56,9 +56,12 @@ inline constexpr std::array<double, 3> kBallHullToleranceLadder{1e-10, 1e-12, 1e
 /// input point and h ≥ h_hull + r holds; its support moves by about 2ε (6e-7 m for a link
 /// 0.3 m from its origin at the first fraction). The 3e-6 rung: a float32 2000-segment cylinder
 /// of 0.2 m (long sweep seed 100209) needed more than 1e-6, and at 1e-5 its support moved by
-/// 1.4e-5 m, beyond the 1e-5 m the sweep allows; at 3e-6 it moves by 4.1e-6 m. Reported in
-/// StpBvBuildReport::perturbation and the note.
-inline constexpr std::array<double, 3> kPerturbationLadder{1e-6, 3e-6, 1e-5};
+/// 1.4e-5 m, beyond the 1e-5 m the sweep allows; at 3e-6 it moves by 4.1e-6 m. The 2e-6 and
+/// 5e-6 rungs: the whole 10^4-case sweep left two 2000-segment cases (a cylinder of 0.16 m, seed
+/// 104110, and a cone of 0.15 m, seed 109671) that failed below 1e-5 and moved 1.18e-5 and
+/// 1.003e-5 m there; with these rungs they move 2.4e-6 and 5.0e-6 m. A denser ladder costs only the
+/// cases that fail its lower rungs. Reported in StpBvBuildReport::perturbation and the note.
+inline constexpr std::array<double, 5> kPerturbationLadder{1e-6, 2e-6, 3e-6, 5e-6, 1e-5};
 
 /// When neither ladder above closes the faces up, the whole build is retried with R grown by
 /// these fractions. A float32 16-segment capsule of 0.6 m (long sweep seed 101918) fails at every

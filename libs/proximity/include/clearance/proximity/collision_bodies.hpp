@@ -36,7 +36,7 @@ struct BodyBuildStats {
 
 /// Bumped whenever the builder's output for the same input can change, so old cache entries
 /// are never read by a newer builder.
-inline constexpr const char* kStpBvCacheVersion = "clearance-stpbv-5";
+inline constexpr const char* kStpBvCacheVersion = "clearance-stpbv-6";
 
 /// The cache key of a body: a 64-bit FNV-1a hash of the points' bytes, the radii and
 /// kStpBvCacheVersion, as 16 hex digits.
