@@ -64,6 +64,7 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
                "transition",
                "trust_radius",
                "goal_damping",
+               "goal_step_memory",
                "solver",
                "hqp_max_iterations",
                "acceleration_bounds",
@@ -88,6 +89,8 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
   positive("trust_radius", out.trust_radius, "rad/s");
   if (const auto n = node["goal_damping"])
     out.goal_damping = in.nonNegative(n, "control.goal_damping");
+  if (const auto n = node["goal_step_memory"])
+    out.goal_step_memory = in.nonNegative(n, "control.goal_step_memory");
   if (const auto n = node["kappa"]) out.kappa = in.nonNegative(n, "control.kappa");
   if (const auto n = node["joint_limit_margin"]) {
     out.joint_limit_margin = in.nonNegative(n, "control.joint_limit_margin");

@@ -29,9 +29,13 @@ double taskVelocity(const TaskContext& c, const Eigen::Ref<const Eigen::VectorXd
 
 /// Safety over smoothness: a row whose reference still carries an approach (regulation +
 /// offset < 0 along ∇δ: the pair closes at v) brakes at least hard enough to stop it within the
-/// bound the controller promises below α: v·dt + v²/(2 q̈_max ‖∇δ‖₁) + kPenetrationSlack (a
-/// cycle's travel, the hardest stop the joints allow, and a slack); past that floor, the approach
-/// stops in one cycle.
+/// bound the controller promises below α: v_a·dt + v_a²/(2 q̈_max ‖∇δ‖₁) + kPenetrationSlack (a
+/// cycle's travel, the hardest stop the joints allow, and a slack), with v_a the closing speed
+/// when the pair took its row (or the current one, when faster); past that floor, the approach
+/// stops in one cycle. The floor is the one of the approach speed at α, fixed while the row
+/// brakes: measured from the current, falling speed it rose as the pair slowed, and the rate
+/// that stops the pair in time escalated from 2.9 to 14 m/s² over four cycles (a 0.36 rad/s
+/// step on the humanoid's head-gripper approach).
 /// brakingRate's smoother, projected rate applies while it stops the pair in time; alone, it let
 /// JVRC-1's wrist fall 2.3 mm below α when the pull re-engaged it. `g1` is ‖∇δ‖₁ of the row.
 constexpr double kPenetrationSlack = 1e-3;  // m
@@ -41,12 +45,14 @@ constexpr double kPenetrationSlack = 1e-3;  // m
 /// frame fresher than the lag the in-process run models) puts it on α for a cycle; released
 /// there, the row was pushed straight back, and the two runs of one scenario parted by 1.4 cm.
 constexpr double kScalarLeaveConfirm = 0.05;
-double safeBrakingRate(double rate, double regulation, double offset, double distance,
-                       double activation, double g1, double max_acceleration, double dt) {
+double safeBrakingRate(double rate, double regulation, double offset, double assigned_closing,
+                       double distance, double activation, double g1, double max_acceleration,
+                       double dt) {
   const double v = -(regulation + offset);
   if (v <= 0 || !(g1 > 0)) return rate;
+  const double va = std::max(v, assigned_closing);
   const double floor =
-      activation - (v * dt + v * v / (2.0 * max_acceleration * g1) + kPenetrationSlack);
+      activation - (va * dt + va * va / (2.0 * max_acceleration * g1) + kPenetrationSlack);
   const double room = distance - floor;
   return std::max(rate, room > v * dt ? v * v / (2.0 * room) : v / dt);
 }
@@ -127,11 +133,12 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     const double regulation = -half_gain * root;
     scalar_.assign(0, taskVelocity(c, scalar_direction_), regulation);
     error_[0] = root;
-    const double rate = safeBrakingRate(
-        ConstraintRows::brakingRate(scalar_direction_, settings_.max_acceleration,
-                                    c.level_singular),
-        -regulation, -scalar_.offset(0), closest, its_activation,  // ṡ = d√V/dt > 0 closes
-        scalar_direction_.lpNorm<1>(), settings_.max_acceleration, c.dt);
+    const double rate =
+        safeBrakingRate(ConstraintRows::brakingRate(scalar_direction_, settings_.max_acceleration,
+                                                    c.level_singular),
+                        -regulation, -scalar_.offset(0), scalar_.assignedVelocity(0), closest,
+                        its_activation,  // ṡ = d√V/dt > 0 closes
+                        scalar_direction_.lpNorm<1>(), settings_.max_acceleration, c.dt);
     reference_[0] = scalar_.reference(0, regulation, rate, c.dt);
     return;
   }
@@ -186,8 +193,8 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     jacobian_.row(r) = g.transpose();
     const double rate = safeBrakingRate(
         ConstraintRows::brakingRate(g, settings_.max_acceleration, c.level_singular),
-        -half_gain * e, pairs_.offset(r), s->distance, s->activation, g.lpNorm<1>(),
-        settings_.max_acceleration, c.dt);
+        -half_gain * e, pairs_.offset(r), -pairs_.assignedVelocity(r), s->distance, s->activation,
+        g.lpNorm<1>(), settings_.max_acceleration, c.dt);
     reference_[r] = pairs_.reference(r, -half_gain * e, rate, c.dt);
   }
 }

@@ -13,7 +13,8 @@ ConstraintRows::ConstraintRows(int rows, int keys, double leave_confirm)
       leave_confirm_(leave_confirm),
       row_of_(static_cast<std::size_t>(keys), -1),
       key_of_(static_cast<std::size_t>(rows), kNone),
-      offset_(static_cast<std::size_t>(rows), 0.0) {}
+      offset_(static_cast<std::size_t>(rows), 0.0),
+      assigned_velocity_(static_cast<std::size_t>(rows), 0.0) {}
 
 bool ConstraintRows::update(std::uint32_t key, bool enter, bool leave, double time,
                             bool lost) noexcept {
@@ -50,6 +51,7 @@ int ConstraintRows::assign(std::uint32_t key, double velocity, double regulation
     key_of_[r] = key;
     row_of_[key] = static_cast<int>(r);
     offset_[r] = velocity - regulation;
+    assigned_velocity_[r] = velocity;
     ++changes_.assigned;
     return static_cast<int>(r);
   }
@@ -69,6 +71,7 @@ int ConstraintRows::handOver(std::uint32_t victim, std::uint32_t key, double vel
   key_of_[static_cast<std::size_t>(row)] = key;
   row_of_[key] = row;
   offset_[static_cast<std::size_t>(row)] = velocity - regulation;
+  assigned_velocity_[static_cast<std::size_t>(row)] = velocity;
   ++changes_.released;
   ++changes_.assigned;
   return row;
@@ -88,9 +91,9 @@ double ConstraintRows::brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j,
   const double inf = j.cwiseAbs().maxCoeff();
   if (!(inf > 0)) return 0.0;
   const double unprojected = kBrakingShare * max_acceleration * j.squaredNorm() / inf;
-  return level_singular > 0
-             ? std::min(unprojected, kBrakingShare * max_acceleration * level_singular)
-             : unprojected;
+  // A level that was empty in the previous cycle has no σ yet: a lone row's is ‖j‖₂.
+  const double sigma = level_singular > 0 ? level_singular : j.norm();
+  return std::min(unprojected, kBrakingShare * max_acceleration * sigma);
 }
 
 }  // namespace clearance::control

@@ -303,6 +303,7 @@ void Controller::assemble(double decay) noexcept {
       fresh.trust_radius =
           below_constraint ? settings_.trust_radius : std::numeric_limits<double>::infinity();
       fresh.goal_damping = below_constraint ? settings_.goal_damping : 0.0;
+      fresh.step_memory = below_constraint ? settings_.goal_step_memory : 0.0;
     }
     if (e.task->isConstraint()) constraint_seen = true;
     LevelStack::Level& L = stack_.levels[static_cast<std::size_t>(stack_.count - 1)];
@@ -426,6 +427,8 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   if (pending_ != Change::None) {
     if (joint_bounds_) setJointBounds(blend_term_.setZero());
     assemble(0.0);
+    // The levels changed: a level's previous step may be another task's (Level::step_memory).
+    solver_->forgetPreviousSteps();
     solver_->solve(stack_, nominal_, solve_report_);
     report_.plain_jump = (nominal_ - previous_).lpNorm<Eigen::Infinity>();
     report_.stack_changed = true;
@@ -446,6 +449,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
           offsets_[i].head(m) -= t.reference();
         }
         assemble(1.0);
+        solver_->forgetPreviousSteps();
         solver_->solve(stack_, command_, solve_report_);
       } else {
         for (std::size_t i = 0; i < entries_.size(); ++i)

@@ -15,7 +15,7 @@ LevelStack::LevelStack(int max_levels, int max_rows_, int nv_) : nv(nv_), max_ro
   }
 }
 
-ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping)
+ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping, int max_levels)
     : damping_(damping),
       P_(Eigen::MatrixXd::Identity(nv, nv)),
       A_(max_rows, nv),
@@ -33,7 +33,11 @@ ProjectionSolver::ProjectionSolver(int max_rows, int nv, DampingSettings damping
       tau_(nv),
       householder_(nv),
       basis_z_(nv),
-      basis_w_(nv) {
+      basis_w_(nv),
+      previous_step_(static_cast<std::size_t>(max_levels), Eigen::VectorXd::Zero(nv)),
+      previous_valid_(static_cast<std::size_t>(max_levels), 0),
+      before_(nv),
+      memory_p_(std::max(max_rows, nv)) {
   reserveGramWorkspaces(max_rows, gram_, eigen_);
 }
 
@@ -58,7 +62,13 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     report.rank[index] = 0;
     report.step[index] = 0.0;
     report.trimmed[index] = false;
-    if (m == 0) continue;
+    const bool remembers = level.step_memory > 0.0 && index < previous_step_.size();
+    if (m == 0) {
+      if (remembers) previous_valid_[index] = 0;
+      continue;
+    }
+    if (remembers) before_ = qdot;
+    memory_on_ = remembers && previous_valid_[index];
     auto res = residual_.head(m);
     res = level.r.head(m);
     res.noalias() -= level.J.topRows(m) * qdot;
@@ -69,6 +79,7 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     if (use_basis_ && last && implicit_ && removed_ > 0 && removed_ < stack.nv &&
         stack.nv - removed_ < m) {
       solveInNullSpaceBasis(level, report, index, qdot);
+      rememberStep(remembers, index, qdot);
       continue;
     }
     auto A = A_.topRows(m);
@@ -94,6 +105,13 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     B = C;
     auto y = y_.head(m);
     y.noalias() = U.transpose() * res;
+    if (memory_on_) {
+      // v_kᵀ Δq̇_prev = C_k Δq̇_prev / σ_k (σ_k = 0 directions are structural zeros: unused).
+      auto p = memory_p_.head(m);
+      p.noalias() = C * previous_step_[index];
+      for (int k = 0; k < m; ++k)
+        p[k] = eig.values[k] > 0.0 ? p[k] / std::sqrt(eig.values[k]) : 0.0;
+    }
     classifySpectrum(m, eig.values, level, report, index);
     bool damped = false;
     for (int k = 0; k < m; ++k) {
@@ -108,6 +126,7 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     }
     // q̇ += Aᵀ U f Uᵀ res (eq. 4);  P −= Aᵀ U f Uᵀ A (eq. 5), the last level's on request.
     qdot.noalias() += C.transpose() * y;
+    rememberStep(remembers, index, qdot);
     if (last) {
       pending_rows_ = m;
       continue;
@@ -120,6 +139,13 @@ void ProjectionSolver::solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd
     for (int k = 0; k < m && removed_ < stack.nv; ++k)
       if (base_eps2_[k] >= 0.0) R_.col(removed_++) = C.row(k).transpose() / std::sqrt(sigma2_[k]);
   }
+}
+
+void ProjectionSolver::rememberStep(bool remembers, std::size_t index,
+                                    const Eigen::Ref<const Eigen::VectorXd>& qdot) noexcept {
+  if (!remembers) return;
+  previous_step_[index] = qdot - before_;
+  previous_valid_[index] = 1;
 }
 
 void ProjectionSolver::makeProjectorExplicit() const noexcept {
@@ -155,6 +181,13 @@ void ProjectionSolver::classifySpectrum(int m, const Eigen::VectorXd& s2,
     if (sigma < g) {
       step_eps2_[k] = std::max(step_eps2_[k], g * g * (1.0 - sigma2 / (g * g)));
       report.damped[index] = true;
+    }
+    if (memory_on_) {
+      // Level::step_memory: σ y + ε₁² p over σ² + ε² + ε₁² (y is the residual's share, y σ the
+      // undamped step's numerator).
+      const double e1 = level.step_memory * level.step_memory;
+      y_[k] += e1 * memory_p_[k] / sigma;
+      step_eps2_[k] += e1;
     }
   }
   report.min_singular[index] = min_sigma;
@@ -202,6 +235,12 @@ void ProjectionSolver::solveInNullSpaceBasis(const LevelStack::Level& level, Sol
   for (int c = 0; c < k; ++c) {
     const double sigma2 = std::max(eig.values[c], 0.0);
     y[c] = sigma2 > zero ? y[c] / std::sqrt(sigma2) : 0.0;
+  }
+  if (memory_on_) {
+    // The level's unit directions are Z V: p = Vᵀ Zᵀ Δq̇_prev.
+    auto zp = basis_w_.head(k);
+    zp.noalias() = Z.transpose() * previous_step_[index];
+    memory_p_.head(k).noalias() = V.transpose() * zp;
   }
   classifySpectrum(k, eig.values, level, report, index);
   auto w = basis_w_.head(k);  // σ f y per direction, so that the step is V w

@@ -23,6 +23,7 @@ control::ControllerSettings controllerSettings(const config::ControlConfig& c) {
   s.damping.damping = c.damping;
   s.trust_radius = c.trust_radius;
   s.goal_damping = c.goal_damping;
+  s.goal_step_memory = c.goal_step_memory;
   s.solver = c.solver == "hqp" ? control::SolverKind::Hqp : control::SolverKind::Projection;
   s.hqp_max_iterations = c.hqp_max_iterations;
   s.acceleration_bounds = c.acceleration_bounds;

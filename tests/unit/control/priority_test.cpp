@@ -511,3 +511,95 @@ INSTANTIATE_TEST_SUITE_P(Settings, ContinuitySweep,
 
 }  // namespace
 }  // namespace clearance
+
+namespace clearance {
+namespace {
+
+/// One level of one row s·e_0 on nv = 6, with the goal damping g and residual 1.
+double goalStep(double s, double g) {
+  control::ProjectionSolver solver(1, 6, control::DampingSettings{});
+  control::LevelStack stack(1, 1, 6);
+  stack.count = 1;
+  stack.levels[0].rows = 1;
+  stack.levels[0].J.setZero();
+  stack.levels[0].J(0, 0) = s;
+  stack.levels[0].r[0] = 1.0;
+  stack.levels[0].goal_damping = g;
+  control::SolveReport report(1);
+  VectorXd qdot(6);
+  solver.solve(stack, qdot, report);
+  return qdot[0];
+}
+
+TEST(GoalDamping, TakesAShareLinearInSigmaBelowItsThresholdAndIsExactAbove) {
+  const double g = 0.1;
+  for (const double s : {1e-4, 1e-3, 0.01, 0.05, 0.09, 0.0999})
+    EXPECT_NEAR(goalStep(s, g), s / (g * g), 1e-12 / (g * g)) << "σ " << s;
+  for (const double s : {0.1, 0.2, 1.0})
+    EXPECT_NEAR(goalStep(s, g), 1.0 / s, 1e-12) << "σ " << s;
+  EXPECT_NEAR(goalStep(g * (1 - 1e-7), g), goalStep(g * (1 + 1e-7), g), 1e-5);  // continuous
+}
+
+/// Level 0: three random rows; level 1 (a goal): two random rows and one whose share in level 0's
+/// null space is 0.12 (in the goal damping's band), with the goal damping and the step memory.
+struct GoalStack {
+  int nv = 12;
+  MatrixXd J0, J1;
+  VectorXd r0, r1;
+  explicit GoalStack(unsigned seed) {
+    std::mt19937 rng(seed);
+    J0 = randomMatrix(rng, 3, nv);
+    J1 = randomMatrix(rng, 3, nv);
+    const MatrixXd Z = nullSpaceBasis(J0, nv);
+    const VectorXd z = (Z * randomVector(rng, static_cast<int>(Z.cols()))).normalized();
+    J1.row(2) = J0.transpose().col(0).transpose() * 0.7 + 0.12 * z.transpose();
+    r0 = randomVector(rng, 3);
+    r1 = randomVector(rng, 3);
+  }
+  VectorXd solve(control::ProjectionSolver& solver, double memory, const VectorXd& r) const {
+    control::LevelStack stack(2, 3, nv);
+    stack.count = 2;
+    stack.levels[0].rows = 3;
+    stack.levels[0].J.topRows(3) = J0;
+    stack.levels[0].r.head(3) = r0;
+    stack.levels[1].rows = 3;
+    stack.levels[1].J.topRows(3) = J1;
+    stack.levels[1].r.head(3) = r;
+    stack.levels[1].goal_damping = 0.1;
+    stack.levels[1].step_memory = memory;
+    control::SolveReport report(2);
+    VectorXd qdot(nv);
+    solver.solve(stack, qdot, report);
+    return qdot;
+  }
+};
+
+TEST(GoalStepMemory, KeepsTheSettledSolutionAndBoundsTheResponseToAResidualJump) {
+  const double memory = 0.3;
+  const GoalStack g(7);
+  control::ProjectionSolver plain(3, g.nv, control::DampingSettings{});
+  control::ProjectionSolver remembering(3, g.nv, control::DampingSettings{});
+  const VectorXd settled = g.solve(plain, 0.0, g.r1);
+  VectorXd q;
+  for (int k = 0; k < 400; ++k)
+    q = g.solve(remembering, memory, g.r1);
+  // Its fixed point is the step without it.
+  EXPECT_LE((q - settled).norm(), 1e-9 * settled.norm()) << (q - settled).norm();
+  // A jump of the goal's residual: the first answer moves q̇ by at most |Δr|/(2ε₁) (2-norm);
+  // without the memory the same jump moves it by more.
+  const VectorXd jumped = g.r1 + 0.1 * VectorXd::Unit(3, 2);
+  const double with = (g.solve(remembering, memory, jumped) - q).norm();
+  const double without = (g.solve(plain, 0.0, jumped) - settled).norm();
+  std::cout << "residual jump 0.1: q̇ moves " << with << " with the memory, " << without
+            << " without (bound " << 0.1 / (2 * memory) << ")\n";
+  EXPECT_LE(with, 0.1 / (2 * memory) + 1e-12);
+  EXPECT_GT(without, 0.1 / (2 * memory));
+  // The levels above keep their task velocity exactly, with or without it.
+  EXPECT_LE((g.J0 * g.solve(remembering, memory, jumped) - g.r0).norm(), 1e-10);
+  // Forgotten (the stack changed), the next solve is the memory-free one.
+  remembering.forgetPreviousSteps();
+  EXPECT_LE((g.solve(remembering, memory, jumped) - g.solve(plain, 0.0, jumped)).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace clearance

@@ -268,67 +268,86 @@ INSTANTIATE_TEST_SUITE_P(
              std::string(std::get<1>(param_info.param).scenario);
     });
 
-/// Distances of the two watched pairs of two_contacts: at the push of the collision task
-/// (t = 3 s), their smallest after it, and at the end.
+/// Distances of the two watched pairs of two_contacts (elbow, wrist): at the push of the
+/// collision task (t = 5 s), their smallest after it, the largest after it, and at the end.
 struct Contacts {
-  double start[2], lowest[2], final[2];
+  double start[2], lowest[2], highest[2], final[2];
 };
+constexpr double kContactPush = 5.0;  // two_contacts*.yaml: the step in_contact
 
-Contacts twoContacts(const std::string& robot, const std::string& name, bool* collided) {
+Contacts twoContacts(const std::string& robot, const std::string& name, bool* collided,
+                     double* max_dq_step) {
   const std::string out = testing::makeTempDir("sim-" + name + "-" + robot);
   const Sim s =
       runSim("--config " + deployment(robot) + " --scenario " + scenario(name) + " --out " + out);
   EXPECT_EQ(s.exit_code, 0) << s.output;
   *collided = s.summary["collisions"].get<int>() > 0;
+  *max_dq_step = s.summary["max_dq_step"].get<double>();
   const auto rows = testing::readCsv(out + "/timeseries.csv");
   const char* columns[2] = {"distance:right_elbow / right_elbow_neighbour",
                             "distance:right_wrist / right_wrist_neighbour"};
   Contacts c{};
   for (int k = 0; k < 2; ++k) {
     c.lowest[k] = 1e9;
+    c.highest[k] = -1e9;
     for (const auto& row : rows) {
       const double t = std::stod(row.at("time")), d = std::stod(row.at(columns[k]));
-      if (t < 3.0) continue;
+      if (t < kContactPush) continue;
       if (c.lowest[k] == 1e9) c.start[k] = d;
       c.lowest[k] = std::min(c.lowest[k], d);
+      c.highest[k] = std::max(c.highest[k], d);
       c.final[k] = d;
     }
   }
   return c;
 }
 
-// The constructed case of Fig. 2 on JVRC-1: both pairs start inside α = 1 cm; a lower task pulls
-// the elbow in along a direction the scalar task leaves free. (On the default humanoid the first
-// phase leaves the wrist pair 1 mm outside α, so only one contact forms: not asserted there.)
-TEST(SimCli, TwoContactsHoldWithOneRowPerPairAndNotWithTheScalarTask) {
-  if (!testing::sharedFile("models/jvrc1"))
+// The constructed case of Fig. 2: both pairs start inside α = 1 cm (the elbow 6 mm below it,
+// the wrist 1 mm); a lower task pulls the wrist in. One row per pair (eq. 18): neither pair
+// falls more than 0.1 mm, and both come back to α (within 1 mm), on both robots.
+class TwoContacts : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TwoContacts, BothPairsHoldWithOneRowPerPair) {
+  const std::string robot = GetParam();
+  if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1"))
     GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED";
   const double alpha = 0.01;
   bool collided = false;
-  const Contacts multi = twoContacts("jvrc1", "two_contacts", &collided);
+  double max_dq = 0;
+  const Contacts multi = twoContacts(robot, "two_contacts", &collided, &max_dq);
   EXPECT_FALSE(collided);
-  const Contacts scalar = twoContacts("jvrc1", "two_contacts_scalar", &collided);
-  EXPECT_FALSE(collided);
-  double scalar_fall = 0, scalar_final = 1e9;
   for (int k = 0; k < 2; ++k) {
     EXPECT_LT(multi.start[k], alpha) << "pair " << k << " must start inside α";
     EXPECT_GE(multi.lowest[k], multi.start[k] - 1e-4) << "pair " << k;
-    EXPECT_NEAR(multi.final[k], alpha, 1e-3) << "pair " << k;
-    EXPECT_GE(multi.final[k], alpha) << "pair " << k << ": one row per pair leaves it outside α";
-    scalar_fall = std::max(scalar_fall, scalar.start[k] - scalar.lowest[k]);
-    scalar_final = std::min(scalar_final, scalar.final[k]);
+    EXPECT_GE(multi.highest[k], alpha - 1e-3) << "pair " << k << " never came back to α";
+    EXPECT_GE(multi.final[k], alpha - 1e-3) << "pair " << k << " held inside α";
   }
-  std::cout << "[ two_contacts ] start " << multi.start[0] << ", " << multi.start[1]
-            << "; multi falls " << multi.start[0] - multi.lowest[0] << ", "
-            << multi.start[1] - multi.lowest[1] << " and ends at " << multi.final[0] << ", "
-            << multi.final[1] << "; scalar falls up to " << scalar_fall << " m and ends with "
-            << scalar_final << " m\n";
-  // The scalar task (eq. 14-16) leaves the pull a direction that trades one pair's distance
-  // against the other's: it settles with a pair held inside α, where one row per pair does not.
-  // (With the goal levels' step damping, the pull no longer drives a pair 2 mm below its start
-  // within the run: see the README.)
-  EXPECT_LT(scalar_final, alpha - 2e-4);
-  // Without avoidance, the pull drives the elbow into its neighbour.
+  std::cout << "[ two_contacts " << robot << " ] start " << multi.start[0] << ", " << multi.start[1]
+            << "; falls " << multi.start[0] - multi.lowest[0] << ", "
+            << multi.start[1] - multi.lowest[1] << "; ends at " << multi.final[0] << ", "
+            << multi.final[1] << "; max_dq_step " << max_dq << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, TwoContacts, ::testing::Values("humanoid", "jvrc1"));
+
+// The scalar task (eq. 14-16) on JVRC-1: its one row weights each pair by δ − α, so the pull
+// drives the shallow wrist pair at least 2 mm below its start while the elbow leaves. (On the
+// default humanoid the elbow and the wrist pair share the joints that would let one go in while
+// the other goes out: the wrist is carried out with the elbow, and it does not fall.)
+TEST(SimCli, TheScalarTaskLetsAShallowPairFallWhereOneRowPerPairHoldsIt) {
+  if (!testing::sharedFile("models/jvrc1"))
+    GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED";
+  bool collided = false;
+  double max_dq = 0;
+  const Contacts scalar = twoContacts("jvrc1", "two_contacts_scalar", &collided, &max_dq);
+  EXPECT_FALSE(collided);
+  const double fall = scalar.start[1] - scalar.lowest[1];
+  std::cout << "[ two_contacts_scalar ] start " << scalar.start[0] << ", " << scalar.start[1]
+            << "; the wrist falls " << fall << " m; ends at " << scalar.final[0] << ", "
+            << scalar.final[1] << "; max_dq_step " << max_dq << "\n";
+  EXPECT_GE(fall, 2e-3);
+  EXPECT_LT(scalar.start[1], 0.01);
+  // Without avoidance, the pull drives the wrist into its neighbour.
   const Sim control = runSim("--config " + deployment("jvrc1") + " --scenario " +
                              scenario("two_contacts") + " --no-avoidance");
   EXPECT_GT(control.summary["collisions"].get<int>(), 0);

@@ -106,6 +106,10 @@ struct ControlConfig {
   double trust_radius = 1.0;
   /// Step damping (σ threshold) of the levels below the collision task; see control::LevelStack.
   double goal_damping = 0.1;
+  /// Step memory ε₁ (m/rad) of the same levels: their step is damped toward the previous
+  /// cycle's, so it follows a change of its residual at most 1/(2ε₁) per m/s; 0: off. See
+  /// control::LevelStack::Level::step_memory.
+  double goal_step_memory = 0.3;
   double max_acceleration = 20.0;  ///< q̈_max (rad/s²): the stop ramp's slope
   int staleness_states = 3;        ///< inputs older than this many states stop the robot
   double stop_ramp = 0.1;          ///< s; lengthened to ‖q̇_max‖∞ / q̈_max when too short

@@ -59,6 +59,10 @@ class ConstraintRows {
   double reference(int row, double regulation, double braking_rate, double dt) noexcept;
   /// The activation offset a row still carries (task velocity units).
   double offset(int row) const { return offset_[static_cast<std::size_t>(row)]; }
+  /// The task velocity the row's pair had when it took the row (assign, handOver).
+  double assignedVelocity(int row) const {
+    return assigned_velocity_[static_cast<std::size_t>(row)];
+  }
   /// Rows used, and the key each holds (meaningful when used).
   bool used(int row) const { return key_of_[static_cast<std::size_t>(row)] != kNone; }
   std::uint32_t key(int row) const { return key_of_[static_cast<std::size_t>(row)]; }
@@ -102,6 +106,7 @@ class ConstraintRows {
   std::vector<int> row_of_;                          ///< by key
   std::vector<std::uint32_t> key_of_;                ///< by row
   std::vector<double> offset_;                       ///< by row
+  std::vector<double> assigned_velocity_;            ///< by row
   int overflow_ = 0;
   long long overflow_total_ = 0;
   Changes changes_;

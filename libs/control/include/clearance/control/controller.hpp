@@ -53,6 +53,8 @@ struct ControllerSettings {
   double trust_radius = std::numeric_limits<double>::infinity();
   /// The step damping of the same levels (LevelStack::Level::goal_damping); 0: none.
   double goal_damping = 0.0;
+  /// The step memory of the same levels (LevelStack::Level::step_memory); 0: none.
+  double goal_step_memory = 0.0;
   /// projection: eq. 4-5 (ProjectionSolver); hqp: the hierarchical QP with inequalities
   /// (HqpSolver), under a top level of joint bounds that the controller adds itself: position
   /// limits (q̇ toward a limit at most position_bound_gain times the distance to it), velocity

@@ -38,8 +38,21 @@ struct LevelStack {
     /// variable form of DampingSettings with threshold = damping = goal_damping: a direction of
     /// J_i P_{i-1} with σ ≪ goal_damping moves the task by σ per rad/s of the joints and is left
     /// alone, instead of being driven at up to the trust radius (the ball: the reach's σ swung
-    /// 0.001-0.02 between steps, its capped 1 rad/s step flipped sign each time). 0: off.
+    /// 0.001-0.02 between steps, its capped 1 rad/s step flipped sign each time). A cubic share
+    /// (σ³/(σ⁴ + (g² − σ²)²), exact from g on) steps less where σ swings, but a blocked goal
+    /// then stops pressing on its constraint, whose row releases and re-engages at times no
+    /// two runs agree on (README, Control notes). 0: off.
     double goal_damping = 0.0;
+    /// Damping of this level's step toward its step of the previous solve, ε₁ (m/rad, like σ):
+    /// each direction of J_i P_{i-1} takes (σ y + ε₁² vᵀ Δq̇_prev) / (σ² + ε² + ε₁²) instead of
+    /// σ y / (σ² + ε²), the minimiser of ‖J P x − res‖² + ε²‖x‖² + ε₁²‖x − Δq̇_prev‖² in the
+    /// level's range. Its fixed point is the step without it, so it changes no settled
+    /// solution; it bounds how fast the step follows a change of its residual, by at most
+    /// 1/(2ε₁) per m/s in any direction, where the goal damping alone passes up to 1/goal_damping
+    /// (a collision row braking at the ball changed the reach's residual by 0.08 m/s in a cycle,
+    /// and the reach answered with a 0.63 rad/s step). Directions with σ ≫ ε₁ are unaffected.
+    /// 0: off.
+    double step_memory = 0.0;
   };
   std::vector<Level> levels;  ///< max_levels; the first `count` are used
   int count = 0;
@@ -74,6 +87,8 @@ class StackSolver {
                      SolveReport& report) noexcept = 0;
   /// P^A_n, the projector onto the null space of the whole stack after the last solve (eq. 5).
   virtual const Eigen::MatrixXd& nullSpaceProjector() const = 0;
+  /// The stack's levels changed: a solver that remembers per-level state drops it.
+  virtual void forgetPreviousSteps() noexcept {}
 };
 
 struct DampingSettings {
@@ -93,7 +108,7 @@ struct DampingSettings {
 /// (J_i P)(J_i P)ᵀ = U Σ² Uᵀ: (J_i P)⁺ = (J_i P)ᵀ U f(Σ) Uᵀ with f(σ) = 1/σ² (damped near zero).
 class ProjectionSolver final : public StackSolver {
  public:
-  ProjectionSolver(int max_rows, int nv, DampingSettings damping);
+  ProjectionSolver(int max_rows, int nv, DampingSettings damping, int max_levels = 16);
 
   void solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
              SolveReport& report) noexcept override;
@@ -103,6 +118,10 @@ class ProjectionSolver final : public StackSolver {
   /// Whether the last level may take the null-space-basis route (on by default; off runs every
   /// level through its m x m Gram matrix, for comparison).
   void setNullSpaceBasis(bool on) { use_basis_ = on; }
+  /// Forgets the levels' previous steps (Level::step_memory): the stack's levels changed.
+  void forgetPreviousSteps() noexcept override {
+    previous_valid_.assign(previous_valid_.size(), 0);
+  }
 
  private:
   DampingSettings damping_;
@@ -124,11 +143,22 @@ class ProjectionSolver final : public StackSolver {
   void makeProjectorExplicit() const noexcept;
   Eigen::MatrixXd Z_;  ///< nv x nv: the null-space basis of the last level (first k columns)
   Eigen::VectorXd tau_, householder_, basis_z_, basis_w_;
+  std::vector<Eigen::VectorXd> previous_step_;  ///< by level: its Δq̇ of the last solve
+  std::vector<unsigned char> previous_valid_;   ///< by level: previous_step_ holds one
+  Eigen::VectorXd before_;                      ///< q̇ before the current level's step
+  /// By direction k of the current level: v_kᵀ Δq̇_prev, its previous step along its unit
+  /// right singular vector (Level::step_memory), when memory_on_.
+  Eigen::VectorXd memory_p_;
+  bool memory_on_ = false;
+  /// Keeps the level's step (q̇ now minus before_) for the next solve.
+  void rememberStep(bool remembers, std::size_t index,
+                    const Eigen::Ref<const Eigen::VectorXd>& qdot) noexcept;
   mutable int pending_basis_ = 0;  ///< k when the last level went through the basis route
   /// The extra damping that brings a level's step to the trust radius, or 0 when it is shorter.
   double trustDamping(int m, double radius) const noexcept;
   /// From the ascending σ² of a level's Gram matrix and y (= Uᵀ res), fills sigma2_, base_eps2_
-  /// (−1: structural zero), step_eps2_, trust_eps2_ and the level's report.
+  /// (−1: structural zero), step_eps2_, trust_eps2_ and the level's report; with memory_on_,
+  /// adds the step memory (Level::step_memory) to step_eps2_ and y_ first.
   void classifySpectrum(int m, const Eigen::VectorXd& s2, const LevelStack::Level& level,
                         SolveReport& report, std::size_t index) noexcept;
   /// The last level's step through an orthonormal basis Z of the null space left by the levels
