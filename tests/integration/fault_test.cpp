@@ -57,14 +57,7 @@ class Faults : public ::testing::Test {
       reported.insert(p.get<std::string>());
     for (const auto& f : unlocked_survivor_ports)
       EXPECT_TRUE(reported.count(f)) << f << " has no _el lock but was not reported as an orphan";
-    std::set<std::string> live;
-    std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
-      const std::string pid = e.path().filename().string();
-      if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
-      for (const auto& f : testing::mappedShmFiles(std::stoi(pid)))
-        live.insert(f);
-    }
+    const std::set<std::string> live = testing::shmFilesMappedByAnyProcess();
     int left = 0;
     for (const std::string& f : testing::fastddsShmNames()) {
       if (shm_before_.count(f) || live.count(f)) continue;

@@ -252,14 +252,7 @@ TEST_F(Launch, ACrashedServiceStopsTheOthersAndItsSharedMemoryIsCleaned) {
   EXPECT_NE(log.find("clearance-controller was killed by signal 9"), std::string::npos) << log;
   EXPECT_NE(log.find("shared memory cleaned"), std::string::npos) << log;
   // Every Fast DDS file of the run is gone: what is left is older, or some live process's.
-  std::set<std::string> live;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
-    const std::string pid = e.path().filename().string();
-    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    for (const auto& f : testing::mappedShmFiles(std::stoi(pid)))
-      live.insert(f);
-  }
+  const std::set<std::string> live = testing::shmFilesMappedByAnyProcess();
   for (const std::string& f : testing::fastddsShmNames())
     EXPECT_TRUE(shm_before.count(f) || live.count(f)) << "/dev/shm/" << f << " is left\n" << log;
 }

@@ -16,8 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -82,9 +82,11 @@ class Child {
     env.push_back("CLEARANCE_QOS_PROFILES=" + testQosProfiles());
     std::vector<std::string> a = args;
     std::vector<char*> argv, envp;
-    for (auto& s : a) argv.push_back(s.data());
+    for (auto& s : a)
+      argv.push_back(s.data());
     argv.push_back(nullptr);
-    for (auto& s : env) envp.push_back(s.data());
+    for (auto& s : env)
+      envp.push_back(s.data());
     envp.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
@@ -153,7 +155,9 @@ class Services {
   }
 
   Services(int domain, std::string deployment, std::string scenario, std::string dir)
-      : domain_(domain), deployment_(std::move(deployment)), scenario_(std::move(scenario)),
+      : domain_(domain),
+        deployment_(std::move(deployment)),
+        scenario_(std::move(scenario)),
         dir_(std::move(dir)) {}
   ~Services() { stopAll(); }
 
@@ -202,7 +206,8 @@ class Services {
   }
 
   /// `clearance status` until all four are alive (exit 0).
-  bool waitAlive(std::string& why, std::chrono::milliseconds timeout = std::chrono::milliseconds(30000)) {
+  bool waitAlive(std::string& why,
+                 std::chrono::milliseconds timeout = std::chrono::milliseconds(30000)) {
     const auto deadline = SteadyClock::now() + timeout;
     CommandResult r;
     while (SteadyClock::now() < deadline) {
@@ -254,7 +259,9 @@ inline std::string writeHoldScenario(const std::string& dir, double duration = 6
   const std::string path = dir + "/hold.yaml";
   std::ofstream out(path);
   out << "name: hold\n"
-         "duration: " << duration << "\n"
+         "duration: "
+      << duration
+      << "\n"
          "tasks:\n"
          "  - {name: left_foot, type: frame, frame: left_foot, level: 0}\n"
          "  - {name: right_foot, type: frame, frame: right_foot, level: 0}\n"
@@ -288,6 +295,19 @@ inline std::set<std::string> mappedShmFiles(pid_t pid) {
     if (at != std::string::npos) out.insert(line.substr(at + 9));
   }
   return out;
+}
+
+/// The /dev/shm files some live process maps (every readable /proc/PID/maps), by file name.
+inline std::set<std::string> shmFilesMappedByAnyProcess() {
+  std::set<std::string> live;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    for (const auto& f : mappedShmFiles(std::stoi(pid)))
+      live.insert(f);
+  }
+  return live;
 }
 
 /// The Fast DDS files in /dev/shm (fastrtps_* and sem.fastrtps_*), by name.

@@ -20,7 +20,9 @@ class TaskCommands : public ::testing::Test {
   void TearDown() override { testing::runCommand("fastdds shm clean"); }
 };
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
 
 /// The stack's task names in one controller status.
 std::vector<std::string> stackNames(const json& status) {
@@ -137,9 +139,8 @@ TEST_F(TaskCommands, MalformedCommandsAreRefusedWithTheirReasonAndChangeNothing)
             std::set<std::string>(expected.begin(), expected.end()));
   EXPECT_EQ(std::count(names.begin(), names.end(), "probe"), 1);
   for (const Case& c : cases) {
-    const std::string name = json::parse(c.spec.find("1e400") == std::string::npos
-                                             ? c.spec
-                                             : R"({"name":"bad_inf"})")["name"];
+    const std::string name = json::parse(
+        c.spec.find("1e400") == std::string::npos ? c.spec : R"({"name":"bad_inf"})")["name"];
     EXPECT_EQ(std::count(names.begin(), names.end(), name), 0) << name << " is in the stack";
   }
   EXPECT_EQ(last["safety"], "running") << last.dump();
