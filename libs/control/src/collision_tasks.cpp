@@ -45,6 +45,7 @@ constexpr double kPenetrationSlack = 1e-3;  // m
 /// frame fresher than the lag the in-process run models) puts it on α for a cycle; released
 /// there, the row was pushed straight back, and the two runs of one scenario parted by 1.4 cm.
 constexpr double kScalarLeaveConfirm = 0.05;
+constexpr double kScalarBlendDepth = 1e-3;  // m of √V
 double safeBrakingRate(double rate, double regulation, double offset, double assigned_closing,
                        double distance, double activation, double g1, double max_acceleration,
                        double dt) {
@@ -66,6 +67,7 @@ CollisionTask::CollisionTask(std::string name, int nv, int pair_capacity, Settin
       pairs_(settings_.form == Form::Scalar ? 0 : settings_.rows, pair_capacity),
       scalar_(1, 1, kScalarLeaveConfirm),
       scalar_direction_(Eigen::VectorXd::Zero(nv)),
+      scalar_fresh_(Eigen::VectorXd::Zero(nv)),
       filter_(static_cast<std::size_t>(pair_capacity), 1) {
   candidates_.reserve(static_cast<std::size_t>(pair_capacity));
 }
@@ -114,12 +116,26 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     if (!scalar_.update(0, V > 0, V == 0, c.time)) return;
     const double root = std::sqrt(V);
     if (root > 0) {
-      scalar_direction_.setZero();
+      scalar_fresh_.setZero();
       for (int i : candidates_) {
         const DistanceSample& s = c.samples[i];
         if (s.distance >= s.activation) continue;
-        scalar_direction_ +=
+        scalar_fresh_ +=
             (weight(s.pair) * (s.distance - s.activation) / root) * s.gradientVector(nv_);
+      }
+      // Near V = 0 the direction ∇V/(2√V) is a ratio of vanishing depths: a pair entering
+      // 2e-5 m deep while the last one sat 2e-7 m inside turned it from one pair's gradient to
+      // the other's in one cycle and back in the next (0.3 rad/s steps at the ball). Below
+      // kScalarBlendDepth of √V the row moves toward the fresh direction by √V/kScalarBlendDepth
+      // of the way per cycle; deeper, it is the fresh direction.
+      const double beta = std::min(1.0, root / kScalarBlendDepth);
+      if (beta >= 1.0 || scalar_direction_.squaredNorm() == 0.0) {
+        scalar_direction_ = scalar_fresh_;
+      } else {
+        const double length = scalar_fresh_.norm();
+        scalar_direction_ = (1.0 - beta) * scalar_direction_ + beta * scalar_fresh_;
+        const double n = scalar_direction_.norm();
+        if (n > 0) scalar_direction_ *= length / n;
       }
     }
     double closest = std::numeric_limits<double>::infinity(), its_activation = 0.0;

@@ -802,3 +802,66 @@ TEST(ControllerDistances, ACloserPairTakesTheRowOfAFartherOne) {
 
 }  // namespace
 }  // namespace clearance
+
+namespace clearance {
+namespace {
+
+/// The scalar collision row (eq. 14-16) after one update with pairs 0 and 1 at depths `a`, `b`
+/// below α (0: outside), gradients e_0 and e_1 over nv = 6.
+struct ScalarRow {
+  control::CollisionTask task{"collision", 6, 4, [] {
+                                control::CollisionTask::Settings s;
+                                s.form = control::CollisionTask::Form::Scalar;
+                                return s;
+                              }()};
+  Eigen::VectorXd g0 = Eigen::VectorXd::Unit(6, 0), g1 = Eigen::VectorXd::Unit(6, 1);
+  double time = 0.0;
+  Eigen::VectorXd update(double a, double b) {
+    const double alpha = 0.01;
+    DistanceSample s[2];
+    s[0].pair = 0;
+    s[0].distance = alpha - a;
+    s[1].pair = 1;
+    s[1].distance = b > 0 ? alpha - b : alpha + 1e-3;
+    for (int k = 0; k < 2; ++k) {
+      s[k].activation = alpha;
+      s[k].exact = true;
+    }
+    s[0].gradient = g0.data();
+    s[1].gradient = g1.data();
+    control::TaskContext c;
+    c.samples = s;
+    c.sample_count = 2;
+    c.dt = 0.005;
+    c.time = time;
+    time += c.dt;
+    task.update(c);
+    return task.jacobian().row(0).transpose();
+  }
+};
+
+double angle(const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+  return std::acos(std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0));
+}
+
+TEST(ScalarCollisionRow, TurnsGraduallyWhenEveryPairSitsNearAlpha) {
+  ScalarRow row;
+  row.update(1e-3, 0.0);
+  const Eigen::VectorXd at_alpha = row.update(2e-7, 0.0);  // pair 0 nearly back at α
+  EXPECT_NEAR(angle(at_alpha, -row.g0), 0.0, 1e-12);
+  // Pair 1 enters 2e-5 m deep: ∇V/(2√V) is now almost −e_1, 90° away. The row turns by
+  // √V/kScalarBlendDepth (2 %) of the way in this cycle, not all of it.
+  const Eigen::VectorXd entered = row.update(2e-7, 2e-5);
+  std::cout << "[ scalar row ] turned " << angle(at_alpha, entered) << " rad in one cycle\n";
+  EXPECT_LT(angle(at_alpha, entered), 0.05);
+  EXPECT_GT(angle(at_alpha, entered), 0.0);
+  EXPECT_NEAR(entered.norm(), 1.0, 1e-6);  // the length of ∇V/(2√V): unit gradients
+  // Deep, the row is ∇V/(2√V) itself: both pairs 2 mm in, equal weights.
+  Eigen::VectorXd deep;
+  for (int k = 0; k < 3; ++k)
+    deep = row.update(2e-3, 2e-3);
+  EXPECT_LE((deep - (-(row.g0 + row.g1) / std::sqrt(2.0))).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace clearance

@@ -191,6 +191,7 @@ class CollisionTask final : public Task {
   ConstraintRows pairs_;              ///< Multi: N_c rows keyed by pair; Scalar: activity per pair
   ConstraintRows scalar_;             ///< Scalar: the one row, keyed 0
   Eigen::VectorXd scalar_direction_;  ///< Scalar: the last nonzero row, held while V = 0
+  Eigen::VectorXd scalar_fresh_;      ///< Scalar: this cycle's ∇V / (2√V)
   std::vector<char> filter_;
   std::vector<int> candidates_;  ///< scratch: sample indices
   int active_count_ = 0;
