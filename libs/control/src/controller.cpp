@@ -53,13 +53,13 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
     : model_(model),
       settings_(settings),
       pair_capacity_(pair_capacity),
-      solver_(
-          solver ? std::move(solver)
-          : settings.solver == SolverKind::Hqp
-              ? std::unique_ptr<StackSolver>(std::make_unique<HqpSolver>(
-                    settings.max_levels + 1, std::max(settings.max_rows, model.nv), model.nv,
-                    HqpSettings{settings.damping, settings.hqp_max_iterations}))
-              : std::make_unique<ProjectionSolver>(settings.max_rows, model.nv, settings.damping)),
+      solver_(solver ? std::move(solver)
+              : settings.solver == SolverKind::Hqp
+                  ? std::unique_ptr<StackSolver>(std::make_unique<HqpSolver>(
+                        settings.max_levels + 1, std::max(settings.max_rows, model.nv), model.nv,
+                        HqpSettings{settings.damping, settings.hqp_max_iterations}))
+                  : std::make_unique<ProjectionSolver>(settings.max_rows, model.nv,
+                                                       settings.damping, settings.max_levels + 1)),
       kinematics_(model),
       stack_(settings.max_levels + 1, std::max(settings.max_rows, model.nv), model.nv),
       solve_report_(settings.max_levels + 1),

@@ -108,6 +108,8 @@ struct DampingSettings {
 /// (J_i P)(J_i P)ᵀ = U Σ² Uᵀ: (J_i P)⁺ = (J_i P)ᵀ U f(Σ) Uᵀ with f(σ) = 1/σ² (damped near zero).
 class ProjectionSolver final : public StackSolver {
  public:
+  /// `max_levels`: the levels that can remember their step (Level::step_memory); deeper ones
+  /// solve without it.
   ProjectionSolver(int max_rows, int nv, DampingSettings damping, int max_levels = 16);
 
   void solve(const LevelStack& stack, Eigen::Ref<Eigen::VectorXd> qdot,
