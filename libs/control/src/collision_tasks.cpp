@@ -55,7 +55,11 @@ double safeBrakingRate(double rate, double regulation, double offset, double ass
   const double floor =
       activation - (va * dt + va * va / (2.0 * max_acceleration * g1) + kPenetrationSlack);
   const double room = distance - floor;
-  return std::max(rate, room > v * dt ? v * v / (2.0 * room) : v / dt);
+  // The deceleration that stops the pair within `room` when each cycle travels at the speed it
+  // starts with: v²/(2a) + v·dt/2 = room. It meets v/dt (a stop in one cycle) where room = v·dt;
+  // v²/(2 room) met only half of it there, so the last cycle of a stop at the floor took twice
+  // the braking step of the others (0.117 rad/s on the humanoid's head-gripper approach).
+  return std::max(rate, room > v * dt ? v * v / (2.0 * room - v * dt) : v / dt);
 }
 
 }  // namespace

@@ -865,3 +865,56 @@ TEST(ScalarCollisionRow, TurnsGraduallyWhenEveryPairSitsNearAlpha) {
 
 }  // namespace
 }  // namespace clearance
+
+namespace clearance {
+namespace {
+
+// A fast approach (a posture target 0.6 rad along −∇δ at gain 8) that the safety floor must stop:
+// the braking that meets it is constant, so the last cycle of the stop changes δ̇ no more than the
+// others (v²/(2 room) met only half of the one-cycle stop where room = v·dt, and the last cycle
+// took twice the step of the others).
+TEST(ControllerDistances, AStopAtTheBrakingFloorEndsWithoutALargerLastStep) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = stance(m);
+  ControllerSettings settings = settingsFor();
+  Controller c(m, settings, kPairCapacity);
+  LinearDistance dist(m, q0, 0.06, 17);
+  const double activation = 0.05;
+  control::CollisionTask::Settings cs;
+  cs.rows = 1;
+  c.push(std::make_unique<control::CollisionTask>("collision", m.nv, kPairCapacity, cs), 0);
+  VectorXd tangent = -0.6 * dist.g, target(m.nq);
+  model::integrate(m, q0, tangent, 1.0, target);
+  c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 8.0, target), 1);
+  Sim sim{m, settings.dt, q0};
+  std::vector<double> rate;  // δ̇ per cycle, below α
+  double previous = dist.at(sim.q), lowest = 1e9;
+  for (int k = 0; k < 600; ++k) {
+    DistanceSample s = sampleAt(dist, sim.q, 4, activation);
+    ProximityInput p = sim.noDistances();
+    p.samples = &s;
+    p.count = 1;
+    sim.step(c, p);
+    const double d = dist.at(sim.q);
+    if (d < activation) rate.push_back((d - previous) / settings.dt);
+    previous = d;
+    lowest = std::min(lowest, d);
+  }
+  // The stop: from α down to the lowest point, δ̇ rises from about −v_a to 0.
+  std::vector<double> steps;
+  for (std::size_t k = 1; k < rate.size() && rate[k - 1] < 0; ++k)
+    steps.push_back(rate[k] - rate[k - 1]);
+  ASSERT_GE(steps.size(), 4u) << "the stop took too few cycles to compare";
+  const double last = steps.back();
+  std::vector<double> sorted(steps.begin(), steps.end() - 1);
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  std::cout << "stop at the floor: " << steps.size() << " cycles, Δδ̇ median " << median
+            << " m/s, last " << last << " m/s, lowest δ " << lowest << " (α " << activation
+            << ")\n";
+  EXPECT_GT(median, 0.0);
+  EXPECT_LE(last, 1.2 * sorted.back());
+}
+
+}  // namespace
+}  // namespace clearance
