@@ -131,16 +131,22 @@ TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
     victim_mapped = testing::mappedShmFiles(services.pid("controller"));
     const std::int64_t kill_ns = nowNs();
     services.kill9("controller");
-    // One second of states after the kill.
+    // One second of states after the kill. In 2 of about 8 whole-suite runs (and in none of 13
+    // runs of this test alone, nor of the ten suites before) the echo saw fewer than 200 states
+    // within 3 s of the kill; the gaps printed below are there to tell a stalled robot-state
+    // loop (stamps far apart, consecutive seq) from a stalled stream (seq jumps). Until that is
+    // known, the test waits up to 10 s and still requires the ramp below.
     ASSERT_TRUE(waitLines(log,
                           static_cast<int>(testing::jsonLines(testing::readFile(log)).size()) + 200,
-                          std::chrono::seconds(3)));
+                          std::chrono::seconds(10)));
     watch.stop();
 
     const auto states = testing::jsonLines(testing::readFile(log));
     const double bound = kMaxAcceleration * kDt + 1e-9;
     double worst = 0, peak = 0;
     int steps = 0, after = 0;
+    std::int64_t stamp_gap = 0;
+    std::uint64_t seq_gap = 0;
     const json* previous = nullptr;
     const json* last = nullptr;
     for (const auto& s : states) {
@@ -149,6 +155,12 @@ TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
         continue;
       }
       ++after;
+      if (previous) {
+        stamp_gap = std::max(stamp_gap, s["stamp_ns"].get<std::int64_t>() -
+                                            (*previous)["stamp_ns"].get<std::int64_t>());
+        seq_gap = std::max(seq_gap,
+                           s["seq"].get<std::uint64_t>() - (*previous)["seq"].get<std::uint64_t>());
+      }
       for (const auto& x : s["v"])
         ASSERT_TRUE(x.is_number() && std::isfinite(x.get<double>())) << "NaN in " << s.dump();
       // Compare consecutive states only (best effort: the echo may miss one).
@@ -165,7 +177,8 @@ TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
     }
     std::cout << "[ fault ] " << after << " states after the kill, " << steps
               << " consecutive steps, |v| at the kill " << peak << " rad/s, worst step " << worst
-              << " (bound " << bound << ")\n";
+              << " (bound " << bound << "); largest gap " << stamp_gap * 1e-6 << " ms, " << seq_gap
+              << " states\n";
     ASSERT_NE(last, nullptr);
     EXPECT_GT(after, 150);
     EXPECT_GT(steps, 100);
