@@ -131,8 +131,8 @@ TEST_F(Faults, ControllerKilledRobotStateRampsToRest) {
     victim_mapped = testing::mappedShmFiles(services.pid("controller"));
     const std::int64_t kill_ns = nowNs();
     services.kill9("controller");
-    // One second of states after the kill. In 2 of about 8 whole-suite runs (and in none of 13
-    // runs of this test alone, nor of the ten suites before) the echo saw fewer than 200 states
+    // One second of states after the kill. In 2 of about 8 whole-suite runs (and in none of about
+    // ten runs of this test alone, nor of the ten suites before) the echo saw fewer than 200 states
     // within 3 s of the kill; the gaps printed below are there to tell a stalled robot-state
     // loop (stamps far apart, consecutive seq) from a stalled stream (seq jumps). Until that is
     // known, the test waits up to 10 s and still requires the ramp below.
