@@ -295,6 +295,86 @@ void witnessPoints(const Simplex& simplex, Vector3d& point_a, Vector3d& point_b)
   }
 }
 
+namespace {
+
+/// What the curvature steps need of a query, in a's frame.
+struct CurvatureFrame {
+  const ConvexShape& a;
+  const ConvexShape& b;
+  const Eigen::Isometry3d& pose_a;
+  const Eigen::Matrix3d& rotation_a;
+  const Eigen::Matrix3d& rotation_ab;
+  const Eigen::Vector3d& translation_ab;
+  double margin_a;
+  double margin_b;
+};
+
+/// Up to `steps` curvature steps (DistanceSettings::curvature_steps) from the normal `n` (a's
+/// frame, from b toward a). True when one is certified by GJK's duality-gap rule (or exits
+/// early): `result` and `cache` then hold the answer. False when they miss (GJK takes over);
+/// `tried` counts the support queries spent either way.
+bool curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int steps,
+                    const DistanceSettings& settings, DistanceCache& cache, DistanceResult& result,
+                    int& tried) {
+  using Eigen::Vector3d;
+  const ConvexShape& a = f.a;
+  const ConvexShape& b = f.b;
+  const double margin_a = f.margin_a, margin_b = f.margin_b;
+  for (int step = 0; step < steps; ++step) {
+    ++tried;
+    Vector3d pa, ca, pb_local, cb_local;
+    if (!a.coreSupportAndCentre(-n, cache.hint_a, pa, ca)) return false;
+    if (!b.coreSupportAndCentre(f.rotation_ab.transpose() * n, cache.hint_b, pb_local, cb_local))
+      return false;
+    const Vector3d pb = f.rotation_ab * pb_local + f.translation_ab;
+    const Vector3d separation = pa - pb;
+    // n·(x - y) over x in A, y in B is smallest at (pa, pb): a lower bound of the core distance;
+    // |pa - pb| is an upper bound.
+    const double lower = n.dot(separation);
+    if (!(lower > settings.touching_tolerance)) return false;  // touching or overlapping: GJK/EPA
+    const double upper = separation.norm();
+    if (lower > settings.early_exit_distance + margin_a + margin_b) {
+      result.distance = lower - margin_a - margin_b;
+      result.normal = f.rotation_a * n;
+      result.point_a = f.pose_a * (pa - margin_a * n);
+      result.point_b = f.pose_a * (pb + margin_b * n);
+      result.iterations = tried;
+      result.status = DistanceStatus::EarlyExit;
+      return true;  // the cache keeps its last certified state
+    }
+    if (upper - lower <=
+        std::max(settings.absolute_tolerance, settings.relative_tolerance * upper)) {
+      const Vector3d normal = separation / upper;
+      result.distance = upper - margin_a - margin_b;
+      result.point_a = f.pose_a * (pa - margin_a * normal);
+      result.point_b = f.pose_a * (pb + margin_b * normal);
+      result.normal = f.rotation_a * normal;
+      result.iterations = tried;
+      result.status =
+          upper > margin_a + margin_b ? DistanceStatus::Separated : DistanceStatus::Overlapping;
+      cache.last_direction = normal;
+      cache.simplex_size = 1;
+      cache.simplex_a[0] = pa;
+      cache.simplex_b[0] = pb_local;
+      cache.valid = true;
+      return true;
+    }
+    // Centres facing each other: a torus's depends on where the other centre is, so a's is
+    // taken facing b's and then b's facing a's (exact when at most one of them is a torus).
+    Vector3d cb = f.rotation_ab * cb_local + f.translation_ab;
+    a.coreCentreFacing(cache.hint_a, cb, ca);
+    if (b.coreCentreFacing(cache.hint_b, f.rotation_ab.transpose() * (ca - f.translation_ab),
+                           cb_local))
+      cb = f.rotation_ab * cb_local + f.translation_ab;
+    const Vector3d centres = ca - cb;
+    const double centres_norm = centres.norm();
+    if (!(centres_norm > 0.0)) return false;
+    n = centres / centres_norm;
+  }
+  return false;
+}
+
+}  // namespace
 }  // namespace detail
 
 const char* toString(DistanceStatus status) {
@@ -354,62 +434,22 @@ DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& po
   }
 
   int curvature_steps_tried = 0;  // counted in the result's iterations when GJK takes over
-  if (cache.valid && settings.curvature_steps > 0) {
-    // Curvature steps (DistanceSettings::curvature_steps): certified by the same duality-gap
-    // rule as GJK, else GJK below takes over from the same cache.
-    Vector3d n = initial_normal;  // frame a, from b toward a
-    for (int step = 0; step < settings.curvature_steps; ++step) {
-      ++curvature_steps_tried;
-      Vector3d pa, ca, pb_local, cb_local;
-      if (!a.coreSupportAndCentre(-n, cache.hint_a, pa, ca)) break;
-      if (!b.coreSupportAndCentre(rotation_ab.transpose() * n, cache.hint_b, pb_local, cb_local))
-        break;
-      const Vector3d pb = rotation_ab * pb_local + translation_ab;
-      const Vector3d separation = pa - pb;
-      // n·(x - y) over x in A, y in B is smallest at (pa, pb): a lower bound of the core distance;
-      // |pa - pb| is an upper bound.
-      const double lower = n.dot(separation);
-      if (!(lower > settings.touching_tolerance)) break;  // touching or overlapping: GJK/EPA
-      const double upper = separation.norm();
-      if (lower > settings.early_exit_distance + margin_a + margin_b) {
-        result.distance = lower - margin_a - margin_b;
-        result.normal = rotation_a * n;
-        result.point_a = pose_a * (pa - margin_a * n);
-        result.point_b = pose_a * (pb + margin_b * n);
-        result.iterations = step + 1;
-        result.status = DistanceStatus::EarlyExit;
-        return result;  // the cache keeps its last certified state
-      }
-      if (upper - lower <=
-          std::max(settings.absolute_tolerance, settings.relative_tolerance * upper)) {
-        const Vector3d normal = separation / upper;
-        result.distance = upper - margin_a - margin_b;
-        result.point_a = pose_a * (pa - margin_a * normal);
-        result.point_b = pose_a * (pb + margin_b * normal);
-        result.normal = rotation_a * normal;
-        result.iterations = step + 1;
-        result.status =
-            upper > margin_a + margin_b ? DistanceStatus::Separated : DistanceStatus::Overlapping;
-        cache.last_direction = normal;
-        cache.simplex_size = 1;
-        cache.simplex_a[0] = pa;
-        cache.simplex_b[0] = pb_local;
-        return result;
-      }
-      // Centres facing each other: a torus's depends on where the other centre is, so a's is
-      // taken facing b's and then b's facing a's (exact when at most one of them is a torus).
-      Vector3d cb = rotation_ab * cb_local + translation_ab;
-      a.coreCentreFacing(cache.hint_a, cb, ca);
-      if (b.coreCentreFacing(cache.hint_b, rotation_ab.transpose() * (ca - translation_ab),
-                             cb_local))
-        cb = rotation_ab * cb_local + translation_ab;
-      const Vector3d centres = ca - cb;
-      const double centres_norm = centres.norm();
-      if (!(centres_norm > 0.0)) break;
-      n = centres / centres_norm;
+  const detail::CurvatureFrame frame{
+      a, b, pose_a, rotation_a, rotation_ab, translation_ab, margin_a, margin_b};
+  const bool try_curvature =
+      cache.valid && settings.curvature_steps > 0 && cache.curvature_skip == 0;
+  if (cache.valid && cache.curvature_skip > 0) --cache.curvature_skip;
+  if (try_curvature) {
+    if (detail::curvatureSteps(frame, initial_normal, settings.curvature_steps, settings, cache,
+                               result, curvature_steps_tried)) {
+      cache.curvature_backoff = 0;
+      return result;
     }
+    // The steps missed (patches a few millimetres wide on a fine hull, or overlapping cores):
+    // back off, since each miss costs as much as the GJK iterations it fails to save.
+    cache.curvature_backoff = std::min(2 * cache.curvature_backoff + 1, kCurvatureMaxSkip);
+    cache.curvature_skip = cache.curvature_backoff;
   }
-
   const detail::GjkOutcome gjk =
       detail::runGjk(difference, cache, initial_normal, margin_a + margin_b, settings);
 

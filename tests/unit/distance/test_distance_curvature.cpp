@@ -125,6 +125,53 @@ TEST_P(CurvatureSteps, FailSafelyFromAStaleCacheAtRandomPoses) {
   EXPECT_GT(with + without, 0.0);  // some separated poses were compared
 }
 
+// The back-off (DistanceCache::curvature_skip): a pair whose steps miss skips them for 1, 3, 7
+// and then 15 queries, and a success ends the back-off. A stale cache at random poses makes them
+// miss; the smooth path after it lets them succeed again. Every answer still agrees with GJK's.
+TEST_P(CurvatureSteps, BackOffDoublesAfterMissesAndEndsAtASuccess) {
+  std::vector<Eigen::Isometry3d> poses = randomPoses(200, offset_);
+  const auto path = smoothPath(600, offset_);
+  poses.insert(poses.end(), path.begin(), path.end());
+  DistanceSettings without;
+  without.curvature_steps = 0;
+  DistanceCache cache, cache_without;
+  int misses = 0, successes = 0, skipped = 0, longest = 0;
+  for (const auto& pose : poses) {
+    const int skip = cache.curvature_skip, backoff = cache.curvature_backoff;
+    const bool tries = cache.valid && skip == 0;
+    const auto r = computeDistance(*a_, Eigen::Isometry3d::Identity(), *b_, pose, cache);
+    const auto r0 =
+        computeDistance(*a_, Eigen::Isometry3d::Identity(), *b_, pose, cache_without, without);
+    ASSERT_EQ(r.status, r0.status);
+    if (r.status == DistanceStatus::Separated) {
+      EXPECT_NEAR(r.distance, r0.distance, 2e-6 * (r0.distance + 0.01) + 1e-15);
+    }
+    if (!tries) {
+      if (skip > 0) {
+        ++skipped;
+        EXPECT_EQ(cache.curvature_skip, skip - 1);
+        EXPECT_EQ(cache.curvature_backoff, backoff);
+      }
+      continue;
+    }
+    if (cache.curvature_backoff == 0) {
+      ++successes;
+      EXPECT_EQ(cache.curvature_skip, 0);
+    } else {
+      ++misses;
+      EXPECT_EQ(cache.curvature_backoff, std::min(2 * backoff + 1, kCurvatureMaxSkip));
+      EXPECT_EQ(cache.curvature_skip, cache.curvature_backoff);
+      longest = std::max(longest, cache.curvature_backoff);
+    }
+  }
+  EXPECT_GT(misses, 0);
+  EXPECT_GT(successes, 0);
+  EXPECT_GT(skipped, 0);
+  EXPECT_EQ(cache.curvature_backoff, 0) << "the smooth path ends with the steps succeeding";
+  std::cout << "[ back-off ] " << misses << " misses, " << successes << " successes, " << skipped
+            << " queries skipped them, longest skip " << longest << "\n";
+}
+
 INSTANTIATE_TEST_SUITE_P(Jvrc1Pairs, CurvatureSteps, ::testing::Values(0, 1, 2));
 
 }  // namespace

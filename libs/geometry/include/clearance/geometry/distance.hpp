@@ -75,11 +75,19 @@ struct DistanceSettings {
   /// three JVRC-1 pairs along 200 Hz paths: mean query time 0.38-0.54 us -> 0.18-0.24 us with 4
   /// steps (2 give 0.23-0.33, 8 no better than 4). Cold queries do not try them: from the
   /// centre-to-centre direction they cost more than they save (1.13 -> 1.31 us). 0 disables them.
+  /// A pair whose steps miss backs off (DistanceCache::curvature_skip): on bodies of 2000-5000
+  /// hull vertices, whose patches are a few millimetres wide, they often miss, and trying them
+  /// at every query cost more than GJK alone (separated median 3.4 -> 2.5
+  /// us at 2000 vertices, 4.3 -> 2.8 at 5000 with the back-off; clearance_tails_bench).
   int curvature_steps = 4;
   /// Once a lower bound of the signed distance exceeds this (m), stop early: `distance` is then
   /// that lower bound (status EarlyExit). For broad phases that only need "far beyond α".
   double early_exit_distance = std::numeric_limits<double>::infinity();
 };
+
+/// The longest run of queries for which a pair whose curvature steps keep missing skips them
+/// (DistanceCache::curvature_skip): such a pair still tries them once in 16 queries.
+inline constexpr int kCurvatureMaxSkip = 15;
 
 /// Capacity of the EPA polytope (vertices). Faces of a closed triangulated polytope number at most
 /// twice the vertices.
@@ -101,6 +109,12 @@ struct DistanceCache {
   int simplex_size = 0;
   /// False until a query has filled the cache; a cold query starts from the centre direction.
   bool valid = false;
+  /// Back-off of the curvature steps (DistanceSettings::curvature_steps) for this pair: after a
+  /// query whose steps did not certify the answer, the next `curvature_skip` queries go straight
+  /// to GJK; the skip doubles at each further miss (1, 3, 7, 15, at most kCurvatureMaxSkip) and
+  /// falls back to 0 at a success.
+  int curvature_skip = 0;
+  int curvature_backoff = 0;
 
   void reset() {
     last_direction = Eigen::Vector3d::UnitX();
@@ -108,6 +122,8 @@ struct DistanceCache {
     hint_b = SupportHint{};
     simplex_size = 0;
     valid = false;
+    curvature_skip = 0;
+    curvature_backoff = 0;
   }
 };
 
