@@ -309,13 +309,17 @@ struct CurvatureFrame {
   double margin_b;
 };
 
+enum class CurvatureOutcome {
+  kCertified,   ///< `result` and `cache` hold the answer (GJK's duality-gap rule, or early exit)
+  kMissed,      ///< no step was certified: GJK takes over
+  kCoresTouch,  ///< the cores touch or overlap along a step's normal: GJK and EPA's case
+};
+
 /// Up to `steps` curvature steps (DistanceSettings::curvature_steps) from the normal `n` (a's
-/// frame, from b toward a). True when one is certified by GJK's duality-gap rule (or exits
-/// early): `result` and `cache` then hold the answer. False when they miss (GJK takes over);
-/// `tried` counts the support queries spent either way.
-bool curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int steps,
-                    const DistanceSettings& settings, DistanceCache& cache, DistanceResult& result,
-                    int& tried) {
+/// frame, from b toward a). `tried` counts the support queries spent, whatever the outcome.
+CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int steps,
+                                const DistanceSettings& settings, DistanceCache& cache,
+                                DistanceResult& result, int& tried) {
   using Eigen::Vector3d;
   const ConvexShape& a = f.a;
   const ConvexShape& b = f.b;
@@ -323,15 +327,15 @@ bool curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int steps,
   for (int step = 0; step < steps; ++step) {
     ++tried;
     Vector3d pa, ca, pb_local, cb_local;
-    if (!a.coreSupportAndCentre(-n, cache.hint_a, pa, ca)) return false;
+    if (!a.coreSupportAndCentre(-n, cache.hint_a, pa, ca)) return CurvatureOutcome::kMissed;
     if (!b.coreSupportAndCentre(f.rotation_ab.transpose() * n, cache.hint_b, pb_local, cb_local))
-      return false;
+      return CurvatureOutcome::kMissed;
     const Vector3d pb = f.rotation_ab * pb_local + f.translation_ab;
     const Vector3d separation = pa - pb;
     // n·(x - y) over x in A, y in B is smallest at (pa, pb): a lower bound of the core distance;
     // |pa - pb| is an upper bound.
     const double lower = n.dot(separation);
-    if (!(lower > settings.touching_tolerance)) return false;  // touching or overlapping: GJK/EPA
+    if (!(lower > settings.touching_tolerance)) return CurvatureOutcome::kCoresTouch;
     const double upper = separation.norm();
     if (lower > settings.early_exit_distance + margin_a + margin_b) {
       result.distance = lower - margin_a - margin_b;
@@ -340,7 +344,7 @@ bool curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int steps,
       result.point_b = f.pose_a * (pb + margin_b * n);
       result.iterations = tried;
       result.status = DistanceStatus::EarlyExit;
-      return true;  // the cache keeps its last certified state
+      return CurvatureOutcome::kCertified;  // the cache keeps its last certified state
     }
     if (upper - lower <=
         std::max(settings.absolute_tolerance, settings.relative_tolerance * upper)) {
@@ -357,7 +361,7 @@ bool curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int steps,
       cache.simplex_a[0] = pa;
       cache.simplex_b[0] = pb_local;
       cache.valid = true;
-      return true;
+      return CurvatureOutcome::kCertified;
     }
     // Centres facing each other: a torus's depends on where the other centre is, so a's is
     // taken facing b's and then b's facing a's (exact when at most one of them is a torus).
@@ -368,10 +372,10 @@ bool curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int steps,
       cb = f.rotation_ab * cb_local + f.translation_ab;
     const Vector3d centres = ca - cb;
     const double centres_norm = centres.norm();
-    if (!(centres_norm > 0.0)) return false;
+    if (!(centres_norm > 0.0)) return CurvatureOutcome::kMissed;
     n = centres / centres_norm;
   }
-  return false;
+  return CurvatureOutcome::kMissed;
 }
 
 }  // namespace
@@ -440,15 +444,21 @@ DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& po
       cache.valid && settings.curvature_steps > 0 && cache.curvature_skip == 0;
   if (cache.valid && cache.curvature_skip > 0) --cache.curvature_skip;
   if (try_curvature) {
-    if (detail::curvatureSteps(frame, initial_normal, settings.curvature_steps, settings, cache,
-                               result, curvature_steps_tried)) {
+    const detail::CurvatureOutcome outcome =
+        detail::curvatureSteps(frame, initial_normal, settings.curvature_steps, settings, cache,
+                               result, curvature_steps_tried);
+    if (outcome == detail::CurvatureOutcome::kCertified) {
       cache.curvature_backoff = 0;
       return result;
     }
-    // The steps missed (patches a few millimetres wide on a fine hull, or overlapping cores):
-    // back off, since each miss costs as much as the GJK iterations it fails to save.
-    cache.curvature_backoff = std::min(2 * cache.curvature_backoff + 1, kCurvatureMaxSkip);
-    cache.curvature_skip = cache.curvature_backoff;
+    // Missed (patches a few millimetres wide on a fine hull): back off, since each miss costs
+    // as much as the GJK iterations it fails to save. Touching cores are EPA's regime, not a
+    // miss: the steps stop there at their first support, and the pair returns to them as soon
+    // as the cores part.
+    if (outcome == detail::CurvatureOutcome::kMissed) {
+      cache.curvature_backoff = std::min(2 * cache.curvature_backoff + 1, kCurvatureMaxSkip);
+      cache.curvature_skip = cache.curvature_backoff;
+    }
   }
   const detail::GjkOutcome gjk =
       detail::runGjk(difference, cache, initial_normal, margin_a + margin_b, settings);

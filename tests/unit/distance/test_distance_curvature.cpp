@@ -126,8 +126,9 @@ TEST_P(CurvatureSteps, FailSafelyFromAStaleCacheAtRandomPoses) {
 }
 
 // The back-off (DistanceCache::curvature_skip): a pair whose steps miss skips them for 1, 3, 7
-// and then 15 queries, and a success ends the back-off. A stale cache at random poses makes them
-// miss; the smooth path after it lets them succeed again. Every answer still agrees with GJK's.
+// and then 15 queries, and a success ends the back-off; a step that finds the cores touching
+// leaves it unchanged. A stale cache at random poses makes them miss; the smooth path after it lets
+// them succeed again. Every answer still agrees with GJK's.
 TEST_P(CurvatureSteps, BackOffDoublesAfterMissesAndEndsAtASuccess) {
   std::vector<Eigen::Isometry3d> poses = randomPoses(200, offset_);
   const auto path = smoothPath(600, offset_);
@@ -135,7 +136,7 @@ TEST_P(CurvatureSteps, BackOffDoublesAfterMissesAndEndsAtASuccess) {
   DistanceSettings without;
   without.curvature_steps = 0;
   DistanceCache cache, cache_without;
-  int misses = 0, successes = 0, skipped = 0, longest = 0;
+  int misses = 0, successes = 0, skipped = 0, touching = 0, longest = 0;
   for (const auto& pose : poses) {
     const int skip = cache.curvature_skip, backoff = cache.curvature_backoff;
     const bool tries = cache.valid && skip == 0;
@@ -154,14 +155,19 @@ TEST_P(CurvatureSteps, BackOffDoublesAfterMissesAndEndsAtASuccess) {
       }
       continue;
     }
+    const int grown = std::min(2 * backoff + 1, kCurvatureMaxSkip);
     if (cache.curvature_backoff == 0) {
       ++successes;
       EXPECT_EQ(cache.curvature_skip, 0);
+    } else if (cache.curvature_skip == 0) {
+      // A step's normal found the cores touching: GJK and EPA's case, the back-off unchanged.
+      ++touching;
+      EXPECT_EQ(cache.curvature_backoff, backoff);
     } else {
       ++misses;
-      EXPECT_EQ(cache.curvature_backoff, std::min(2 * backoff + 1, kCurvatureMaxSkip));
-      EXPECT_EQ(cache.curvature_skip, cache.curvature_backoff);
-      longest = std::max(longest, cache.curvature_backoff);
+      EXPECT_EQ(cache.curvature_backoff, grown);
+      EXPECT_EQ(cache.curvature_skip, grown);
+      longest = std::max(longest, grown);
     }
   }
   EXPECT_GT(misses, 0);
@@ -169,7 +175,8 @@ TEST_P(CurvatureSteps, BackOffDoublesAfterMissesAndEndsAtASuccess) {
   EXPECT_GT(skipped, 0);
   EXPECT_EQ(cache.curvature_backoff, 0) << "the smooth path ends with the steps succeeding";
   std::cout << "[ back-off ] " << misses << " misses, " << successes << " successes, " << skipped
-            << " queries skipped them, longest skip " << longest << "\n";
+            << " queries skipped them, longest skip " << longest << ", " << touching
+            << " found the cores touching\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(Jvrc1Pairs, CurvatureSteps, ::testing::Values(0, 1, 2));

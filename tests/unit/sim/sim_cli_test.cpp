@@ -372,8 +372,7 @@ TEST(SimCli, HqpRunsEveryScenarioWithoutCollisionOrJump) {
       SCOPED_TRACE(robot + " " + name);
       const Sim s = runSim("--config " + deployment(robot) + " --scenario " + scenario(name) +
                            " --solver hqp");
-      // grasp_walk does not succeed with either solver yet (issue 6); it must not collide.
-      ASSERT_EQ(s.exit_code, name == "grasp_walk" ? 1 : 0) << s.output;
+      ASSERT_EQ(s.exit_code, 0) << s.output;
       EXPECT_EQ(s.summary["solver"]["name"], "hqp");
       EXPECT_EQ(s.summary["collisions"].get<int>(), 0);
       EXPECT_EQ(s.summary["limited_steps"].get<int>(), 0);
@@ -381,6 +380,17 @@ TEST(SimCli, HqpRunsEveryScenarioWithoutCollisionOrJump) {
       EXPECT_LE(s.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
       if (name == "ball_obstacle" || name == "two_contacts") {
         EXPECT_GT(s.summary["solver"]["active_constraints"]["max"].get<double>(), 0);
+      }
+      if (name == "grasp_walk") {
+        // Fig. 7: the grasp completes while walking, the base advances at least 0.5 m.
+        EXPECT_GE(s.summary["base_advance"].get<double>(), 0.5);
+        bool grasp_found = false;
+        for (const auto& t : s.summary["tasks"]) {
+          if (t["name"] != "grasp") continue;
+          grasp_found = true;
+          EXPECT_LE(t["final_error"].get<double>(), 0.1 * t["initial_error"].get<double>());
+        }
+        EXPECT_TRUE(grasp_found);
       }
     }
   }

@@ -112,7 +112,8 @@ struct DistanceCache {
   /// Back-off of the curvature steps (DistanceSettings::curvature_steps) for this pair: after a
   /// query whose steps did not certify the answer, the next `curvature_skip` queries go straight
   /// to GJK; the skip doubles at each further miss (1, 3, 7, 15, at most kCurvatureMaxSkip) and
-  /// falls back to 0 at a success.
+  /// falls back to 0 at a success. A step that finds the cores touching (EPA's regime) leaves it
+  /// as it was: the steps stop there at their first support.
   int curvature_skip = 0;
   int curvature_backoff = 0;
 
