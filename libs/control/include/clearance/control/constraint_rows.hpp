@@ -89,7 +89,9 @@ class ConstraintRows {
   /// q̈_max; and at most kBrakingShare · q̈_max · σ when the row's level had smallest singular
   /// value σ in the previous cycle (`level_singular` > 0): in the null space of the levels above,
   /// the same change of ṡ asks up to 1/σ of q̇ (a joint-limit row with σ = 0.22 under the
-  /// distance task stepped 0.16 rad/s at the unprojected rate). 0 for a zero row.
+  /// distance task stepped 0.16 rad/s at the unprojected rate). A level that was empty in the
+  /// previous cycle (`level_singular` = 0) has no σ yet: a lone row's, ‖j‖₂, stands in for it.
+  /// 0 for a zero row.
   static double brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j, double max_acceleration,
                             double level_singular = 0.0);
   /// The share of q̈_max a braking row takes; the rest is left to the levels below, which
