@@ -1,6 +1,6 @@
 // clearance sim --config DEPLOYMENT.yaml [--scenario FILE] [--out DIR] [--no-avoidance]
 //               [--proximity-lag N] [--transition plain|joint|task] [--event NAME@T]...
-//               [--volumes stpbv|hull] [--solver projection|hqp] [--json]
+//               [--volumes stpbv|hull] [--solver projection|hqp] [--joint-clamping] [--json]
 // Runs a scenario in one process with a fixed time step: the simulated robot, proximity, the
 // controller and the sequencer. Progress on stderr; the summary JSON on stdout. Exit 0 when the
 // scenario's success clauses hold, 1 when it ran but did not succeed, 2 on bad input.
@@ -15,13 +15,14 @@ namespace {
 
 int runSim(const std::vector<std::string>& argv) {
   const Args args(
-      argv, {"no-avoidance", "json", "quiet"},
+      argv, {"no-avoidance", "joint-clamping", "json", "quiet"},
       {"config", "scenario", "out", "proximity-lag", "transition", "event", "volumes", "solver"});
   sequencer::SimOptions options;
   options.deployment = args.require("config");
   options.scenario = args.get("scenario").value_or("");
   options.out_dir = args.get("out").value_or("");
   options.no_avoidance = args.flag("no-avoidance");
+  options.joint_clamping = args.flag("joint-clamping");
   if (const auto lag = args.get("proximity-lag")) {
     const double n = args.number("proximity-lag");
     if (n != static_cast<int>(n) || n < 0)

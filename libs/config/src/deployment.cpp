@@ -69,6 +69,8 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
                "hqp_max_iterations",
                "acceleration_bounds",
                "position_bound_gain",
+               "joint_clamping",
+               "clamp_deceleration",
                "damper_damping",
                "damper_security",
                "damper_rows",
@@ -125,6 +127,17 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
     out.acceleration_bounds = v == "true";
   }
   positive("position_bound_gain", out.position_bound_gain, "1/s");
+  if (const auto n = node["joint_clamping"]) {
+    const std::string v = in.text(n, "control.joint_clamping");
+    if (v != "true" && v != "false")
+      in.fail(n, "control.joint_clamping", "'" + v + "'; expected true or false");
+    out.joint_clamping = v == "true";
+  }
+  positive("clamp_deceleration", out.clamp_deceleration, "rad/s^2");
+  if (out.clamp_deceleration > out.max_acceleration)
+    in.fail(node["clamp_deceleration"] ? node["clamp_deceleration"] : node,
+            "control.clamp_deceleration",
+            "expected at most control.max_acceleration = " + std::to_string(out.max_acceleration));
   positive("damper_damping", out.damper_damping, "m/s");
   if (const auto n = node["damper_security"])
     out.damper_security = in.nonNegative(n, "control.damper_security");

@@ -110,6 +110,63 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
   }
   bound_lo_ = Eigen::VectorXd::Zero(model.nv);
   bound_hi_ = Eigen::VectorXd::Zero(model.nv);
+  clamped_.assign(static_cast<std::size_t>(model.nv), 0);
+  clamp_value_ = Eigen::VectorXd::Zero(model.nv);
+  if (settings.joint_clamping && !(settings.clamp_deceleration > 0 &&
+                                   settings.clamp_deceleration <= settings.max_acceleration))
+    throw std::invalid_argument("controller: clamp_deceleration must be in (0, max_acceleration]");
+}
+
+void Controller::clampAtPositionLimits(double decay) noexcept {
+  // The fastest a joint may move toward a limit at distance d and still stop on it when it
+  // sheds a·dt per step (a: the clamp deceleration): the v whose steps v, v − a·dt, ... cover
+  // d, v²/(2a) + v·dt/2 = d; and never past the limit within one step, d/dt. The two meet at
+  // v = a·dt, so the last step to rest is a·dt too (the continuous sqrt(2 a d) would end with a
+  // larger one).
+  constexpr int kPasses = 3;
+  const double a = settings_.clamp_deceleration, dt = settings_.dt;
+  const double half = 0.5 * a * dt;
+  const auto stopping = [&](double d) {
+    d = std::max(d, 0.0);
+    return std::min(std::sqrt(half * half + 2.0 * a * d) - half, d / dt);
+  };
+  std::fill(clamped_.begin(), clamped_.end(), 0);
+  int clamped = 0;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    int fresh = 0;
+    for (const VelocityBound& b : velocity_bounds_) {
+      if (b.q < 0 || clamped_[static_cast<std::size_t>(b.v)]) continue;
+      const double v = command_[b.v] + blend_term_[b.v];  // what the robot would be sent
+      const double q = q_current_[b.q];
+      double fixed = v;
+      if (std::isfinite(b.upper) && v > 0 && v > stopping(b.upper - q))
+        fixed = stopping(b.upper - q);
+      if (std::isfinite(b.lower) && v < 0 && -v > stopping(q - b.lower))
+        fixed = -stopping(q - b.lower);
+      if (fixed == v) continue;
+      clamped_[static_cast<std::size_t>(b.v)] = 1;
+      clamp_value_[b.v] = fixed - blend_term_[b.v];
+      ++fresh;
+    }
+    if (fresh == 0) break;
+    clamped += fresh;
+    // Solve again with the fixed joints taken out of every level: their columns are zero and
+    // their (fixed) contribution moves to the references.
+    assemble(decay);
+    for (int l = 0; l < stack_.count; ++l) {
+      LevelStack::Level& L = stack_.levels[static_cast<std::size_t>(l)];
+      for (Eigen::Index v = 0; v < command_.size(); ++v) {
+        if (!clamped_[static_cast<std::size_t>(v)]) continue;
+        L.r.head(L.rows) -= L.J.col(v).head(L.rows) * clamp_value_[v];
+        L.J.col(v).head(L.rows).setZero();
+      }
+    }
+    solver_->solve(stack_, command_, solve_report_);
+    for (Eigen::Index v = 0; v < command_.size(); ++v)
+      if (clamped_[static_cast<std::size_t>(v)]) command_[v] = clamp_value_[v];
+  }
+  report_.clamped_joints = clamped;
+  if (clamped > 0) ++clamped_steps_;
 }
 
 void Controller::setJointBounds(const Eigen::VectorXd& carried) noexcept {
@@ -483,6 +540,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     if (joint_bounds_) setJointBounds(blend_term_);
     assemble(decay);
     solver_->solve(stack_, command_, solve_report_);
+    if (settings_.joint_clamping && !joint_bounds_) clampAtPositionLimits(decay);
     if (decay != 0.0) {
       command_ += blend_term_;
       // The joint-space term is the only part of q̇ outside the hierarchy: its effect on each

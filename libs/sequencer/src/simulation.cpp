@@ -66,6 +66,7 @@ class Run {
       else
         throw config::ConfigError("--solver: '" + options.solver + "'; expected projection or hqp");
     }
+    if (options.joint_clamping) settings_.joint_clamping = true;
     if (options.proximity_lag < 0 || options.proximity_lag >= settings_.staleness_states)
       throw config::ConfigError(
           "--proximity-lag " + std::to_string(options.proximity_lag) +
@@ -428,6 +429,7 @@ void Run::finish() {
   for (auto& [key, p] : pair_stats_)
     if (p.min_distance < 0.1) result_.pairs.push_back(p);
   result_.saturations = controller_->saturations();
+  result_.clamped_steps = controller_->clampedSteps();
   result_.limited_steps = controller_->limitedSteps();
   result_.solver.name = settings_.solver == control::SolverKind::Hqp ? "hqp" : "projection";
   result_.solver.iterations_median = percentile(iterations_, 0.5);

@@ -49,6 +49,7 @@ std::string summaryJson(const SimResult& r, bool with_timing) {
   out["transitions"] = transitions;
   out["saturations"] = r.saturations;
   out["limited_steps"] = r.limited_steps;
+  out["clamped_steps"] = r.clamped_steps;
   out["max_dq_step"] = r.max_dq_step;
   out["max_dq_step_t"] = r.max_dq_step_t;
   out["max_priority_violation"] = r.max_priority_violation;

@@ -28,6 +28,8 @@ control::ControllerSettings controllerSettings(const config::ControlConfig& c) {
   s.hqp_max_iterations = c.hqp_max_iterations;
   s.acceleration_bounds = c.acceleration_bounds;
   s.position_bound_gain = c.position_bound_gain;
+  s.joint_clamping = c.joint_clamping;
+  s.clamp_deceleration = c.clamp_deceleration;
   return s;
 }
 

@@ -185,6 +185,39 @@ TEST_F(ControlAllocations, StepAllocatesNothing) {
   EXPECT_GE(check.allocations(), 1u);
 }
 
+// The projection solver's joint clamping: without the joint-limit task, the posture drives the
+// left elbow past its upper limit, so the clamping loop fixes it and solves the stack again, in
+// fixed-size buffers.
+TEST_F(ControlAllocations, ClampingStepAllocatesNothing) {
+  control::ControllerSettings s = settings();
+  s.joint_clamping = true;
+  control::Controller c(*model_, s, kPairs);
+  build(c);
+  ASSERT_TRUE(c.remove("limits"));
+  const model::Model& m = *model_;
+  const model::Joint& elbow = m.joints[static_cast<std::size_t>(m.jointIndex("l_elbow_joint"))];
+  q_[elbow.q_index] = elbow.upper - 0.05;
+  VectorXd target = q_;
+  target[elbow.q_index] = elbow.upper + 0.3;
+  auto* posture = dynamic_cast<control::PostureTask*>(c.find("posture"));
+  ASSERT_NE(posture, nullptr);
+  posture->setTarget(target);
+  for (int k = 0; k < 30; ++k)
+    cycle(c);
+  ASSERT_TRUE(ok_);
+  const long long clamped_before = c.clampedSteps();
+  testing::AllocationScope scope;
+  for (int k = 0; k < 300; ++k)
+    cycle(c);
+  const std::size_t allocations = scope.allocations();
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_TRUE(ok_);
+  EXPECT_GT(c.clampedSteps(), clamped_before) << "the elbow must have been clamped";
+  EXPECT_LE(q_[elbow.q_index], elbow.upper + 1e-12);
+  std::cout << "300 steps with clamping: " << allocations << " allocations, "
+            << c.clampedSteps() - clamped_before << " clamped steps\n";
+}
+
 // The hierarchical QP: joint bounds at the top, velocity dampers for the pairs, the same goals.
 TEST_F(ControlAllocations, HqpStepAllocatesNothing) {
   control::ControllerSettings s = settings();

@@ -541,6 +541,64 @@ TEST(ControllerJointLimits, LimitTaskAboveFullRankPostureKeepsTheJointInside) {
   }
 }
 
+// The clamping loop (ControllerSettings::joint_clamping) with no joint-limit task at all: the
+// posture drives the right elbow past its upper limit. The elbow is fixed once it could no longer
+// stop before the limit (shedding clamp_deceleration·dt a step), slows at that rate, parks on the
+// limit without passing it,
+// and the other joints still follow the posture (they are solved again without the elbow).
+TEST(ControllerJointLimits, ClampingStopsAJointOnItsLimitAndTheRestFollowTheStack) {
+  const model::Model& m = humanoid();
+  const model::Joint& j = m.joints[static_cast<std::size_t>(m.jointIndex("r_elbow_joint"))];
+  const VectorXd q0 = midRange(m);
+  VectorXd target = q0;
+  target[j.q_index] = j.upper + 0.2;
+  target[qIndex(m, "l_elbow_joint")] -= 0.3;
+  ControllerSettings settings = settingsFor();
+  settings.joint_clamping = true;
+  Controller c(m, settings, kPairCapacity);
+  c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 2.0, target), 0);
+  Sim sim{m, settings.dt, q0};
+  double max_q = -1e9, worst_clamped_step = 0, fastest_toward = 0, first_clamp_step = -1;
+  VectorXd last = VectorXd::Zero(m.nv);
+  bool was_clamped = false;
+  for (int k = 0; k < 1000; ++k) {
+    const double distance = j.upper - sim.q[j.q_index];
+    const VectorXd v = sim.step(c);
+    ASSERT_EQ(c.safety(), SafetyState::Running);
+    ASSERT_TRUE(v.allFinite());
+    const double step = std::abs(v[j.v_index] - last[j.v_index]);
+    const bool clamped = c.report().clamped_joints > 0;
+    if (clamped && !was_clamped && first_clamp_step < 0) first_clamp_step = step;
+    if (clamped && was_clamped) worst_clamped_step = std::max(worst_clamped_step, step);
+    // Never faster toward the limit than it can stop from (nor past it within the step).
+    if (v[j.v_index] > 0) {
+      const double half = 0.5 * settings.clamp_deceleration * settings.dt,
+                   d = std::max(distance, 0.0);
+      const double bound = std::min(
+          std::sqrt(half * half + 2 * settings.clamp_deceleration * d) - half, d / settings.dt);
+      fastest_toward = std::max(fastest_toward, v[j.v_index] - bound);
+    }
+    was_clamped = clamped;
+    last = v;
+    max_q = std::max(max_q, sim.q[j.q_index]);
+  }
+  const double other_error =
+      std::abs(sim.q[qIndex(m, "l_elbow_joint")] - target[qIndex(m, "l_elbow_joint")]);
+  std::cout << "[ clamping ] elbow max " << max_q << " (limit " << j.upper << "), final "
+            << sim.q[j.q_index] << "; the clamp's first step " << first_clamp_step
+            << " rad/s, then at most " << worst_clamped_step << " rad/s a step; "
+            << c.clampedSteps() << " clamped steps; other joint's error " << other_error << "\n";
+  EXPECT_GT(c.clampedSteps(), 0);
+  EXPECT_LE(max_q, j.upper + 1e-12);
+  EXPECT_NEAR(sim.q[j.q_index], j.upper, 1e-3);  // parked on the limit the posture presses on
+  EXPECT_LE(fastest_toward, 1e-12);
+  // Fixed at the speed the stack gave it, then slowed at about the clamp deceleration (the
+  // velocity scaling and the stack's own changes add to it): no step above q̈_max·dt.
+  EXPECT_LE(first_clamp_step, settings.max_acceleration * settings.dt);
+  EXPECT_LE(worst_clamped_step, settings.max_acceleration * settings.dt);
+  EXPECT_LT(other_error, 1e-3);
+}
+
 // ---------------------------------------------------------------------------------------------
 // (f) Distance and collision tasks on synthetic distance samples.
 

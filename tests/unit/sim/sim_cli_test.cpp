@@ -510,6 +510,16 @@ TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
   yaml.replace(yaml.find("../robots"), 9, testing::sourceDir() + "/config/robots");
   yaml.replace(yaml.find("../scenarios"), 12, testing::sourceDir() + "/config/scenarios");
   expectRefused("", {"controler"}, writeFile(dir, "deploy.yaml", yaml));
+
+  // The joint clamping's settings: a boolean, and a deceleration the joints can have.
+  yaml.replace(yaml.find("\ncontroler:"), 11, "\ncontrol:");
+  const auto at = yaml.find("\ncontrol:\n") + 10;
+  expectRefused("", {"deploy-clamp.yaml", "control.joint_clamping", "'maybe'", "true or false"},
+                writeFile(dir, "deploy-clamp.yaml",
+                          yaml.substr(0, at) + "  joint_clamping: maybe\n" + yaml.substr(at)));
+  expectRefused("", {"control.clamp_deceleration", "at most control.max_acceleration"},
+                writeFile(dir, "deploy-decel.yaml",
+                          yaml.substr(0, at) + "  clamp_deceleration: 30.0\n" + yaml.substr(at)));
 }
 
 }  // namespace

@@ -95,13 +95,13 @@ struct StressRun {
 };
 
 StressRun run(const std::string& robot, const std::string& scenario_path, bool avoidance,
-              const std::string& solver = "projection") {
+              const std::string& solver = "projection", bool clamping = false) {
   const std::string out =
       testing::makeTempDir("stress-" + robot + "-" + solver + (avoidance ? "" : "-free"));
-  const auto r =
-      testing::runCommand(testing::cliPath() + " sim --quiet --config " + deployment(robot) +
-                          " --scenario " + scenario_path + " --out " + out + " --solver " + solver +
-                          (avoidance ? "" : " --no-avoidance"));
+  const auto r = testing::runCommand(
+      testing::cliPath() + " sim --quiet --config " + deployment(robot) + " --scenario " +
+      scenario_path + " --out " + out + " --solver " + solver +
+      (avoidance ? "" : " --no-avoidance") + (clamping ? " --joint-clamping" : ""));
   StressRun s;
   s.summary = nlohmann::json::parse(r.output);
   // Reach: the error below 1 cm at some step of the target's window.
@@ -135,7 +135,7 @@ StressRun run(const std::string& robot, const std::string& scenario_path, bool a
 /// every transition continuous, and the reach rate at least 0.8x the unavoided run's. Not
 /// asserted (issue 6 stays open on it): max_dq_step <= q̈_max·dt over the run (2.5 rad/s on
 /// JVRC-1: goals pulling through constraints).
-void twoHundredTargets(const std::string& robot) {
+void twoHundredTargets(const std::string& robot, bool clamping = false) {
   if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1"))
     GTEST_SKIP() << "JVRC-1 not found; set CLEARANCE_SHARED to the shared/ folder";
   const sequencer::System system(config::loadDeploymentConfig(deployment(robot)));
@@ -143,15 +143,18 @@ void twoHundredTargets(const std::string& robot) {
   const auto targets = reachTargets(system, 7);
   ASSERT_EQ(static_cast<int>(targets.size()), kTargets) << "too few collision-free samples";
   std::ofstream(path) << stressScenario(targets);
-  const StressRun avoided = run(robot, path, true);
-  const StressRun free = run(robot, path, false);
+  const StressRun avoided = run(robot, path, true, "projection", clamping);
+  const StressRun free = run(robot, path, false, "projection", clamping);
   const auto& j = avoided.summary;
-  std::cout << "[ stress / " << robot << " ] reach rate " << avoided.reached << "/" << kTargets
-            << " with avoidance, " << free.reached << "/" << kTargets << " without ("
-            << free.summary["collisions"] << " colliding steps); max_dq_step " << j["max_dq_step"]
-            << ", saturations " << j["saturations"] << ", min distance "
-            << j["min_distance"]["value"] << " (" << j["min_distance"]["a"] << " / "
-            << j["min_distance"]["b"] << ")\n";
+  if (clamping) {
+    EXPECT_GT(j["clamped_steps"].get<long long>(), 0);
+  }
+  std::cout << "[ stress / " << robot << (clamping ? ", joint clamping" : "") << " ] reach rate "
+            << avoided.reached << "/" << kTargets << " with avoidance, " << free.reached << "/"
+            << kTargets << " without (" << free.summary["collisions"]
+            << " colliding steps); max_dq_step " << j["max_dq_step"] << ", saturations "
+            << j["saturations"] << ", min distance " << j["min_distance"]["value"] << " ("
+            << j["min_distance"]["a"] << " / " << j["min_distance"]["b"] << ")\n";
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   EXPECT_EQ(j["limited_steps"].get<int>(), 0);
   for (const auto& t : j["transitions"])
@@ -198,12 +201,19 @@ TEST(Stress, Jvrc1TwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate) {
   twoHundredTargets("jvrc1");
 }
 
-// Known failure, kept visible as DISABLED (run it with --gtest_also_run_disabled_tests, 40 s):
-// the reach rate holds (172/200 against 199/200) but a left finger goes 3.8 cm into the knee: the
-// collision rows lean on a joint at its physical limit, which the simulated robot enforces, so
-// the separation they ask does not happen. Position bounds in the solver (issue 9) are the fix.
+// Known failure of the paper's law alone, kept visible as DISABLED (run it with
+// --gtest_also_run_disabled_tests, 40 s): the reach rate holds (172/200 against 199/200) but a
+// left finger goes 3.3 cm into the knee: the collision rows lean on a joint at its physical limit,
+// which the simulated robot enforces, so the separation they ask does not happen.
 TEST(Stress, DISABLED_HumanoidTwoHundredTargetsWithoutCollisionAtTheUnavoidedReachRate) {
   twoHundredTargets("humanoid");
+}
+
+// The same run with the projection solver's joint clamping (control.joint_clamping): a joint
+// that could no longer stop before its limit is fixed and the stack solved without it, so the
+// rows lean on the joints that can move. No collision, at the same reach rate.
+TEST(Stress, HumanoidTwoHundredTargetsWithJointClampingWithoutCollision) {
+  twoHundredTargets("humanoid", true);
 }
 
 }  // namespace

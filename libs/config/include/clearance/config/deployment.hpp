@@ -124,10 +124,14 @@ struct ControlConfig {
   int hqp_max_iterations = 50;      ///< active-set iterations per level
   bool acceleration_bounds = true;  ///< hqp: |q̇ − q̇(τ⁻)| ≤ q̈_max·dt at the top level
   double position_bound_gain = 10.0;  ///< hqp: q̇ toward a joint limit ≤ this × its distance (1/s)
-  double damper_damping = 0.2;        ///< hqp: ξ of the velocity dampers (m/s)
-  double damper_security = 0.005;     ///< hqp: δ_s of the velocity dampers (m)
-  double damper_influence = 0.05;     ///< hqp: δ_i, at least each pair's activation (m)
-  int damper_rows = 16;               ///< hqp: rows of a collision task's dampers
+  /// projection: fix joints that could no longer stop before a position limit, and solve again
+  /// without them (control::ControllerSettings::joint_clamping).
+  bool joint_clamping = false;
+  double clamp_deceleration = 10.0;  ///< rad/s², of a clamped joint; at most max_acceleration
+  double damper_damping = 0.2;       ///< hqp: ξ of the velocity dampers (m/s)
+  double damper_security = 0.005;    ///< hqp: δ_s of the velocity dampers (m)
+  double damper_influence = 0.05;    ///< hqp: δ_i, at least each pair's activation (m)
+  int damper_rows = 16;              ///< hqp: rows of a collision task's dampers
   /// hqp: per-pair damper settings, `{pair: [A, B], damping, security, influence}` with glob
   /// patterns over link names (or an obstacle name), either order; later entries win.
   struct DamperOverride {

@@ -64,6 +64,17 @@ struct ControllerSettings {
   int hqp_max_iterations = 50;
   bool acceleration_bounds = true;
   double position_bound_gain = 10.0;  ///< 1/s
+  /// projection: joints that the solved q̇ would drive faster toward a position limit than
+  /// they can stop from, sqrt(2 · clamp_deceleration · distance) (and never past it in one
+  /// step), are fixed at that speed and the stack is solved again without them (the clamping
+  /// loop of Baerlocher & Boulic, 2004; at most 3 passes). The gradient projection of eq. 12-13
+  /// only steers the null space of the levels above it; a robot stops a joint at its limit
+  /// whatever the stack asks, and the tasks that leaned on that joint (the feet, a collision
+  /// row) then fail unseen. A joint is fixed at the speed the stack already gave it, so the
+  /// fixing itself changes q̇ by nothing; then it slows at clamp_deceleration. Off by default:
+  /// the paper's law.
+  bool joint_clamping = false;
+  double clamp_deceleration = 10.0;  ///< rad/s², of a clamped joint (at most max_acceleration)
 };
 
 /// One robot state as the controller reads it.
@@ -92,6 +103,7 @@ struct StepReport {
   double priority_violation = 0.0;  ///< largest ‖J_i · joint-space blend term‖ over the levels
   bool saturated = false;           ///< q̇ was scaled to the velocity limits
   bool acceleration_bound = false;  ///< hqp: an acceleration bound held q̇'s step this cycle
+  int clamped_joints = 0;           ///< projection, joint_clamping: joints fixed this cycle
   double scale = 1.0;
   Fault fault = Fault::None;
   SafetyState safety = SafetyState::Running;
@@ -135,6 +147,9 @@ class Controller {
   /// hqp: steps at which an acceleration bound of the top level was reached (a constraint of the
   /// optimisation, not a clip of its output: the levels below it were solved knowing it).
   long long accelerationBoundSteps() const { return acceleration_bound_steps_; }
+  /// joint_clamping: steps at which some joint was fixed at its stopping speed (a constraint the
+  /// stack was solved under again, not a clip of the output).
+  long long clampedSteps() const { return clamped_steps_; }
   const model::Model& model() const { return model_; }
   const model::Data& kinematics() const { return kinematics_; }
   const SolveReport& solveReport() const { return solve_report_; }
@@ -191,6 +206,13 @@ class Controller {
   std::vector<VelocityBound> velocity_bounds_;
   Eigen::VectorXd bound_lo_, bound_hi_;
   long long acceleration_bound_steps_ = 0;
+
+  // projection, joint_clamping: the joints fixed this cycle and their velocities (of the solved
+  // part of q̇, before the blend term is added).
+  void clampAtPositionLimits(double decay) noexcept;
+  std::vector<unsigned char> clamped_;
+  Eigen::VectorXd clamp_value_;
+  long long clamped_steps_ = 0;
 
   // History for the first-order correction of older proximity frames.
   std::vector<std::uint64_t> history_seq_;

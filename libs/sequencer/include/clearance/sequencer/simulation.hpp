@@ -16,13 +16,14 @@ namespace clearance::sequencer {
 
 struct SimOptions {
   std::string deployment;
-  std::string scenario;       ///< overrides the deployment's scenario:
-  std::string out_dir;        ///< empty: no files
-  bool no_avoidance = false;  ///< drop the collision tasks (the control run)
-  int proximity_lag = 0;      ///< frames N steps old, as in the distributed run
-  std::string transition;     ///< empty: the deployment's; "plain" for the comparison run
-  std::string volumes;        ///< empty: the deployment's; stpbv | hull
-  std::string solver;         ///< empty: the deployment's; projection | hqp
+  std::string scenario;         ///< overrides the deployment's scenario:
+  std::string out_dir;          ///< empty: no files
+  bool no_avoidance = false;    ///< drop the collision tasks (the control run)
+  int proximity_lag = 0;        ///< frames N steps old, as in the distributed run
+  std::string transition;       ///< empty: the deployment's; "plain" for the comparison run
+  std::string volumes;          ///< empty: the deployment's; stpbv | hull
+  std::string solver;           ///< empty: the deployment's; projection | hqp
+  bool joint_clamping = false;  ///< on whatever the deployment says (control.joint_clamping)
   std::vector<std::pair<std::string, double>> events;  ///< NAME@T
   std::ostream* progress = nullptr;
 };
@@ -64,6 +65,7 @@ struct SimResult {
   };
   std::vector<TransitionEvent> transitions;
   long long saturations = 0, limited_steps = 0;
+  long long clamped_steps = 0;  ///< control.joint_clamping: steps with a joint fixed
   double max_dq_step = 0.0, max_dq_step_t = 0.0;
   double max_priority_violation = 0.0;
   double solver_median_us = 0, solver_p99_us = 0, proximity_median_us = 0, proximity_p99_us = 0;
