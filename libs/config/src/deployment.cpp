@@ -79,6 +79,13 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
   const auto positive = [&](const char* key, double& value, const char* unit) {
     if (const auto n = node[key]) value = in.positive(n, std::string("control.") + key, unit);
   };
+  const auto boolean = [&](const char* key, bool& value) {
+    if (const auto n = node[key]) {
+      const std::string name = std::string("control.") + key, v = in.text(n, name);
+      if (v != "true" && v != "false") in.fail(n, name, "'" + v + "'; expected true or false");
+      value = v == "true";
+    }
+  };
   positive("rate_hz", out.rate_hz, "Hz");
   positive("lambda", out.lambda, "1/s");
   positive("mu", out.mu, "1/s");
@@ -120,19 +127,9 @@ void readControl(const YamlReader& in, const YAML::Node& node, ControlConfig& ou
   if (const auto n = node["hqp_max_iterations"])
     out.hqp_max_iterations =
         static_cast<int>(in.integer(n, "control.hqp_max_iterations", 1, 10000));
-  if (const auto n = node["acceleration_bounds"]) {
-    const std::string v = in.text(n, "control.acceleration_bounds");
-    if (v != "true" && v != "false")
-      in.fail(n, "control.acceleration_bounds", "'" + v + "'; expected true or false");
-    out.acceleration_bounds = v == "true";
-  }
+  boolean("acceleration_bounds", out.acceleration_bounds);
   positive("position_bound_gain", out.position_bound_gain, "1/s");
-  if (const auto n = node["joint_clamping"]) {
-    const std::string v = in.text(n, "control.joint_clamping");
-    if (v != "true" && v != "false")
-      in.fail(n, "control.joint_clamping", "'" + v + "'; expected true or false");
-    out.joint_clamping = v == "true";
-  }
+  boolean("joint_clamping", out.joint_clamping);
   positive("clamp_deceleration", out.clamp_deceleration, "rad/s^2");
   if (out.clamp_deceleration > out.max_acceleration)
     in.fail(node["clamp_deceleration"] ? node["clamp_deceleration"] : node,
