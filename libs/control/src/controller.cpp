@@ -117,7 +117,7 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
     throw std::invalid_argument("controller: clamp_deceleration must be in (0, max_acceleration]");
 }
 
-void Controller::clampAtPositionLimits(double decay) noexcept {
+void Controller::clampAtPositionLimits() noexcept {
   // The fastest a joint may move toward a limit at distance d and still stop on it when it
   // sheds a·dt per step (a: the clamp deceleration): the v whose steps v, v − a·dt, ... cover
   // d, v²/(2a) + v·dt/2 = d; and never past the limit within one step, d/dt. The two meet at
@@ -139,10 +139,8 @@ void Controller::clampAtPositionLimits(double decay) noexcept {
       const double v = command_[b.v] + blend_term_[b.v];  // what the robot would be sent
       const double q = q_current_[b.q];
       double fixed = v;
-      if (std::isfinite(b.upper) && v > 0 && v > stopping(b.upper - q))
-        fixed = stopping(b.upper - q);
-      if (std::isfinite(b.lower) && v < 0 && -v > stopping(q - b.lower))
-        fixed = -stopping(q - b.lower);
+      if (v > 0 && std::isfinite(b.upper)) fixed = std::min(v, stopping(b.upper - q));
+      if (v < 0 && std::isfinite(b.lower)) fixed = std::max(v, -stopping(q - b.lower));
       if (fixed == v) continue;
       clamped_[static_cast<std::size_t>(b.v)] = 1;
       clamp_value_[b.v] = fixed - blend_term_[b.v];
@@ -151,8 +149,9 @@ void Controller::clampAtPositionLimits(double decay) noexcept {
     if (fresh == 0) break;
     clamped += fresh;
     // Solve again with the fixed joints taken out of every level: their columns are zero and
-    // their (fixed) contribution moves to the references.
-    assemble(decay);
+    // their (fixed) contribution moves to the references. The solver reads the stack without
+    // changing it, so the assembled levels are edited in place; a column zeroed in an earlier
+    // pass contributes nothing again.
     for (int l = 0; l < stack_.count; ++l) {
       LevelStack::Level& L = stack_.levels[static_cast<std::size_t>(l)];
       for (Eigen::Index v = 0; v < command_.size(); ++v) {
@@ -540,7 +539,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     if (joint_bounds_) setJointBounds(blend_term_);
     assemble(decay);
     solver_->solve(stack_, command_, solve_report_);
-    if (settings_.joint_clamping && !joint_bounds_) clampAtPositionLimits(decay);
+    if (settings_.joint_clamping && !joint_bounds_) clampAtPositionLimits();
     if (decay != 0.0) {
       command_ += blend_term_;
       // The joint-space term is the only part of q̇ outside the hierarchy: its effect on each

@@ -360,7 +360,6 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
       cache.simplex_size = 1;
       cache.simplex_a[0] = pa;
       cache.simplex_b[0] = pb_local;
-      cache.valid = true;
       return CurvatureOutcome::kCertified;
     }
     // Centres facing each other: a torus's depends on where the other centre is, so a's is

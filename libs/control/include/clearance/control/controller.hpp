@@ -65,13 +65,13 @@ struct ControllerSettings {
   bool acceleration_bounds = true;
   double position_bound_gain = 10.0;  ///< 1/s
   /// projection: joints that the solved q̇ would drive faster toward a position limit than
-  /// they can stop from, sqrt(2 · clamp_deceleration · distance) (and never past it in one
+  /// they can stop from, shedding clamp_deceleration·dt a step (and never past it in one
   /// step), are fixed at that speed and the stack is solved again without them (the clamping
   /// loop of Baerlocher & Boulic, 2004; at most 3 passes). The gradient projection of eq. 12-13
   /// only steers the null space of the levels above it; a robot stops a joint at its limit
   /// whatever the stack asks, and the tasks that leaned on that joint (the feet, a collision
   /// row) then fail unseen. A joint is fixed at the speed the stack already gave it, so the
-  /// fixing itself changes q̇ by nothing; then it slows at clamp_deceleration. Off by default:
+  /// fixing itself changes q̇ by little; then it slows at clamp_deceleration. Off by default:
   /// the paper's law.
   bool joint_clamping = false;
   double clamp_deceleration = 10.0;  ///< rad/s², of a clamped joint (at most max_acceleration)
@@ -209,7 +209,7 @@ class Controller {
 
   // projection, joint_clamping: the joints fixed this cycle and their velocities (of the solved
   // part of q̇, before the blend term is added).
-  void clampAtPositionLimits(double decay) noexcept;
+  void clampAtPositionLimits() noexcept;
   std::vector<unsigned char> clamped_;
   Eigen::VectorXd clamp_value_;
   long long clamped_steps_ = 0;

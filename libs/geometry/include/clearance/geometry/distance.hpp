@@ -77,8 +77,8 @@ struct DistanceSettings {
   /// centre-to-centre direction they cost more than they save (1.13 -> 1.31 us). 0 disables them.
   /// A pair whose steps miss backs off (DistanceCache::curvature_skip): on bodies of 2000-5000
   /// hull vertices, whose patches are a few millimetres wide, they often miss, and trying them
-  /// at every query cost more than GJK alone (separated median 3.4 -> 2.5
-  /// us at 2000 vertices, 4.3 -> 2.8 at 5000 with the back-off; clearance_tails_bench).
+  /// at every query cost more than GJK alone (separated median 3.4 -> 2.2 us at 2000
+  /// vertices, 4.3 -> 2.5 at 5000 with the back-off; clearance_tails_bench).
   int curvature_steps = 4;
   /// Once a lower bound of the signed distance exceeds this (m), stop early: `distance` is then
   /// that lower bound (status EarlyExit). For broad phases that only need "far beyond α".
