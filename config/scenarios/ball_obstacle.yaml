@@ -5,8 +5,8 @@
 name: ball_obstacle
 duration: 8.0
 tasks:
-  - {name: left_foot, type: frame, frame: left_foot, level: 0}
-  - {name: right_foot, type: frame, frame: right_foot, level: 0}
+  - {name: left_foot, type: frame, frame: left_foot, level: 0, gain: 20}
+  - {name: right_foot, type: frame, frame: right_foot, level: 0, gain: 20}
   - {name: com, type: com, axes: [x, y], level: 0}
   - {name: collision, type: collision, pairs: self, level: 1}
   - {name: obstacle, type: collision, form: scalar, pairs: obstacles, level: 1}  # the paper's scalar form: the ball pairs of one arm have near-parallel gradients

@@ -4,8 +4,8 @@
 name: fault_resume
 duration: 5.0
 tasks:
-  - {name: left_foot, type: frame, frame: left_foot, level: 0}
-  - {name: right_foot, type: frame, frame: right_foot, level: 0}
+  - {name: left_foot, type: frame, frame: left_foot, level: 0, gain: 20}
+  - {name: right_foot, type: frame, frame: right_foot, level: 0, gain: 20}
   - {name: com, type: com, axes: [x, y], level: 0}
   - {name: collision, type: collision, level: 1}
   - {name: reach, type: position, frame: right_gripper, level: 2, gain: 0.8,

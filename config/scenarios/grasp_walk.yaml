@@ -9,8 +9,8 @@
 name: grasp_walk
 duration: 12.0
 tasks:
-  - {name: left_foot, type: frame, frame: left_foot, level: 0}
-  - {name: right_foot, type: frame, frame: right_foot, level: 0}
+  - {name: left_foot, type: frame, frame: left_foot, level: 0, gain: 20}
+  - {name: right_foot, type: frame, frame: right_foot, level: 0, gain: 20}
   # The CoM first lowers 6 cm (bent knees: a straight leg is singular for the stride).
   - {name: com, type: com, level: 1, gain: 1.5, target: {offset: [0.0, 0.0, -0.06]}}
   - {name: collision, type: collision, level: 2}

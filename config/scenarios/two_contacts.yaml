@@ -10,8 +10,8 @@
 name: two_contacts
 duration: 9.0
 tasks:
-  - {name: left_foot, type: frame, frame: left_foot, level: 0}
-  - {name: right_foot, type: frame, frame: right_foot, level: 0}
+  - {name: left_foot, type: frame, frame: left_foot, level: 0, gain: 20}
+  - {name: right_foot, type: frame, frame: right_foot, level: 0, gain: 20}
   - {name: com, type: com, axes: [x, y], level: 0}
   - {name: posture, type: posture, level: 4, gain: 1.0}
 steps:

@@ -4,8 +4,8 @@
 name: walk
 duration: 5.5
 tasks:
-  - {name: left_foot, type: frame, frame: left_foot, level: 0}
-  - {name: right_foot, type: frame, frame: right_foot, level: 0}
+  - {name: left_foot, type: frame, frame: left_foot, level: 0, gain: 20}
+  - {name: right_foot, type: frame, frame: right_foot, level: 0, gain: 20}
   - {name: com, type: com, level: 1, gain: 1.5, target: {offset: [0.0, 0.0, -0.06]}}
   - {name: collision, type: collision, level: 2}
   - {name: joint_limits, type: joint_limits, level: 5}

@@ -65,7 +65,7 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
       solve_report_(settings.max_levels + 1),
       velocity_limit_(Eigen::VectorXd::Constant(model.nv, std::numeric_limits<double>::infinity())),
       joint_blend_(Eigen::VectorXd::Zero(model.nv)),
-      constraint_basis_(Eigen::MatrixXd::Zero(settings.max_rows, model.nv)),
+      held_basis_(Eigen::MatrixXd::Zero(settings.max_rows, model.nv)),
       blend_term_(Eigen::VectorXd::Zero(model.nv)),
       dq_(Eigen::VectorXd::Zero(model.nv)),
       q_current_(model.neutralConfiguration()),
@@ -237,14 +237,15 @@ void Controller::push(std::unique_ptr<Task> task, int level) {
   auto at = std::upper_bound(entries_.begin(), entries_.end(), level,
                              [](int l, const Entry& e) { return l < e.level; });
   entries_.insert(at, Entry{std::move(task), level});
-  markChange(Change::Update);
+  markChange(Change::Update, level);
 }
 
 bool Controller::remove(const std::string& name) {
   for (auto it = entries_.begin(); it != entries_.end(); ++it) {
     if (it->task->name() != name) continue;
+    const int level = it->level;
     entries_.erase(it);
-    markChange(Change::Remove);
+    markChange(Change::Remove, level);
     return true;
   }
   return false;
@@ -255,22 +256,26 @@ bool Controller::setLevel(const std::string& name, int level) {
     if (it->task->name() != name) continue;
     Entry moved = std::move(*it);
     entries_.erase(it);
+    const int from = moved.level;
     moved.level = level;
     auto at = std::upper_bound(entries_.begin(), entries_.end(), level,
                                [](int l, const Entry& e) { return l < e.level; });
     entries_.insert(at, std::move(moved));
-    markChange(Change::Remove);  // a reorder changes priorities: joint-space blend
+    // A reorder changes priorities: joint-space blend.
+    markChange(Change::Remove, std::min(from, level));
     return true;
   }
   return false;
 }
 
-void Controller::notifyUpdate() {
-  markChange(Change::Update);
+void Controller::notifyUpdate(const std::string& name) {
+  const int at = name.empty() ? -1 : level(name);
+  markChange(Change::Update, at < 0 ? std::numeric_limits<int>::min() : at);
 }
 
-void Controller::markChange(Change change) {
+void Controller::markChange(Change change, int level) {
   if (change == Change::Remove || pending_ == Change::None) pending_ = change;
+  pending_level_ = std::min(pending_level_, level);
 }
 
 Task* Controller::find(const std::string& name) const {
@@ -379,21 +384,22 @@ void Controller::assemble(double decay) noexcept {
   }
 }
 
-void Controller::removeConstraintComponent(Eigen::VectorXd& v) noexcept {
-  // Modified Gram-Schmidt over the constraint rows; rows that are zero (free collision rows) or
-  // dependent on earlier ones (below kDependent of their norm) add no direction.
+void Controller::removeHeldComponent(Eigen::VectorXd& v) noexcept {
+  // Modified Gram-Schmidt over the held rows; rows that are zero (free collision rows) or
+  // dependent on earlier ones (below kDependent of their norm) add no direction. Entries are in
+  // level order, so the levels above the change come first and fill the basis first.
   constexpr double kDependent = 1e-9;
   int count = 0;
   for (const Entry& e : entries_) {
-    if (!e.task->keepsOwnContinuity()) continue;
+    if (!e.task->keepsOwnContinuity() && e.level >= blend_level_) continue;
     const Eigen::MatrixXd& J = e.task->jacobian();
-    for (Eigen::Index r = 0; r < J.rows() && count < constraint_basis_.rows(); ++r) {
-      auto q = constraint_basis_.row(count);
+    for (Eigen::Index r = 0; r < J.rows() && count < held_basis_.rows(); ++r) {
+      auto q = held_basis_.row(count);
       q = J.row(r);
       const double norm = q.norm();
       if (!(norm > 0)) continue;
       for (int k = 0; k < count; ++k)
-        q -= q.dot(constraint_basis_.row(k)) * constraint_basis_.row(k);
+        q -= q.dot(held_basis_.row(k)) * held_basis_.row(k);
       const double rest = q.norm();
       if (!(rest > kDependent * norm)) continue;
       q /= rest;
@@ -438,7 +444,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   if (safety_ == SafetyState::Holding) {
     // Inputs are good again: resume from rest through the transition law.
     safety_ = SafetyState::Running;
-    markChange(Change::Update);
+    markChange(Change::Update, std::numeric_limits<int>::min());
   }
 
   q_current_ = *state.q;
@@ -458,6 +464,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   context.time = time_;
   context.previous_command = &previous_;
   ConstraintRows::Changes rows;
+  int rows_level = std::numeric_limits<int>::max();
   int level_index = joint_bounds_ ? 0 : -1, previous_level = 0;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     Entry& e = entries_[i];
@@ -468,6 +475,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     const auto c = e.task->changedRows();
     rows.assigned += c.assigned;
     rows.released += c.released;
+    if (c.assigned + c.released > 0) rows_level = std::min(rows_level, e.level);
   }
   // A new row keeps q̇ by itself (it starts from its current task velocity) unless a joint-space
   // blend is running, which the row cannot see: then the blend is re-based (eq. 7).
@@ -476,7 +484,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
                                                              : Change::None;
   if (row_change != Change::None) {
     if (pending_ == Change::None) report_.rows_changed = true;
-    markChange(row_change);
+    markChange(row_change, rows_level);
   }
 
   const auto t0 = Clock::now();
@@ -514,10 +522,13 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
       }
       joint_blend_ = previous_ - command_;
       command_ = previous_;
+      // A blend still running holds only the levels above its own start.
+      blend_level_ = blending_ ? std::min(blend_level_, pending_level_) : pending_level_;
       blending_ = true;
       blend_start_ = time_;
     }
     pending_ = Change::None;
+    pending_level_ = std::numeric_limits<int>::max();
   } else {
     double decay = 0.0;
     if (blending_) {
@@ -532,9 +543,10 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
       // The blend carries q̇(τ⁻) outside the hierarchy; along the constraint rows it would carry
       // the approach a row is braking (JVRC-1's stress run: a release started a blend that drove
       // a braking wrist at 0.18 m/s on into the hip, 6.5 mm deep). The rows own their task
-      // velocity, which their braking law keeps continuous; the blend acts beside them.
+      // velocity, which their braking law keeps continuous; the blend acts beside them. It also
+      // keeps out of the levels above the change, which the change left as they were.
       blend_term_ = decay * joint_blend_;
-      removeConstraintComponent(blend_term_);
+      removeHeldComponent(blend_term_);
     }
     if (joint_bounds_) setJointBounds(blend_term_);
     assemble(decay);

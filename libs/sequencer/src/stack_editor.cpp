@@ -72,7 +72,7 @@ std::string StackEditor::apply(const Action& a, double t, const Eigen::VectorXd&
       checkGain(a.gain);
       if (a.target) applyTarget(*task, *a.target, build);  // throws before any change
       if (a.gain) task->setGain(*a.gain);
-      controller_.notifyUpdate();
+      controller_.notifyUpdate(a.name);
       return (a.kind == Action::Kind::Update ? "update " : "move target ") + a.name;
     }
     case Action::Kind::SetLevel:

@@ -378,6 +378,8 @@ TEST(SimCli, HqpRunsEveryScenarioWithoutCollisionOrJump) {
       EXPECT_EQ(s.summary["limited_steps"].get<int>(), 0);
       EXPECT_EQ(s.summary["solver"]["cap_reached"].get<int>(), 0);
       EXPECT_LE(s.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
+      // The support feet hold within 1 mm, through the bounds, the transitions and the walk.
+      EXPECT_LE(s.summary["support_foot_error"].get<double>(), 1e-3);
       if (name == "ball_obstacle" || name == "two_contacts") {
         EXPECT_GT(s.summary["solver"]["active_constraints"]["max"].get<double>(), 0);
       }

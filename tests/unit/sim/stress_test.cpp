@@ -68,8 +68,8 @@ std::string stressScenario(const std::vector<Eigen::Vector3d>& targets) {
   std::ostringstream s;
   s << "name: stress\nduration: " << kWindow * static_cast<double>(targets.size()) + 0.5 << "\n"
     << "tasks:\n"
-    << "  - {name: left_foot, type: frame, frame: left_foot, level: 0}\n"
-    << "  - {name: right_foot, type: frame, frame: right_foot, level: 0}\n"
+    << "  - {name: left_foot, type: frame, frame: left_foot, level: 0, gain: 20}\n"
+    << "  - {name: right_foot, type: frame, frame: right_foot, level: 0, gain: 20}\n"
     << "  - {name: com, type: com, axes: [x, y], level: 0}\n"
     << "  - {name: collision, type: collision, level: 1}\n"
     << "  - {name: joint_limits, type: joint_limits, level: 3}\n"
@@ -154,7 +154,8 @@ void twoHundredTargets(const std::string& robot, bool clamping = false) {
             << kTargets << " without (" << free.summary["collisions"]
             << " colliding steps); max_dq_step " << j["max_dq_step"] << ", saturations "
             << j["saturations"] << ", min distance " << j["min_distance"]["value"] << " ("
-            << j["min_distance"]["a"] << " / " << j["min_distance"]["b"] << ")\n";
+            << j["min_distance"]["a"] << " / " << j["min_distance"]["b"] << "), support foot "
+            << j["support_foot_error"] << "\n";
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   EXPECT_EQ(j["limited_steps"].get<int>(), 0);
   for (const auto& t : j["transitions"])
@@ -181,7 +182,8 @@ void hqpAgainstProjection(const std::string& robot) {
             << " with projection; hqp: max_dq_step " << j["max_dq_step"] << ", min distance "
             << j["min_distance"]["value"] << " (" << j["min_distance"]["a"] << " / "
             << j["min_distance"]["b"] << "), iterations " << j["solver"]["iterations"]
-            << ", cap reached " << j["solver"]["cap_reached"] << "\n";
+            << ", cap reached " << j["solver"]["cap_reached"] << ", support foot "
+            << j["support_foot_error"] << "\n";
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   EXPECT_EQ(j["limited_steps"].get<int>(), 0);
   EXPECT_LE(j["max_dq_step"].get<double>(), 20.0 * 0.005);

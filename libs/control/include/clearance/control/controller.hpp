@@ -12,6 +12,10 @@
 //   q̇ = q̇_n + e^{−μ(t−τ)}(q̇(τ⁻) − q̇_n(τ)). Whatever part of q̇(τ⁻) eq. 7 cannot represent at a
 //   push (the null-space share of a changed projector) is carried by the same joint-space term,
 //   measured as the step's priority violation.
+//   The joint-space term keeps out of the rows of the levels above the change (they did not
+//   change, so q̇(τ⁻) and q̇_n(τ) agree on them) and of the constraint rows, re-projected every
+//   cycle at the current Jacobians: a blend frozen in joint space drifts into them as the robot
+//   moves (a push at level 3 made JVRC-1's support foot slip 2.3 mm over the blend's second).
 // - Joint: the joint-space blend at every change.
 // - Plain: eq. 4 as is (the comparison run: q̇ jumps at every change).
 
@@ -125,8 +129,10 @@ class Controller {
   bool remove(const std::string& name);
   /// Moves a task to another level (a reorder).
   bool setLevel(const std::string& name, int level);
-  /// Declares that a task's target or gain changed (eq. 7 transition at the next step).
-  void notifyUpdate();
+  /// Declares that a task's target or gain changed (eq. 7 transition at the next step). Naming
+  /// the task lets the transition leave the levels above it alone (see Transitions); without a
+  /// name (or with an unknown one) every level may carry the blend.
+  void notifyUpdate(const std::string& name = {});
   Task* find(const std::string& name) const;
   int level(const std::string& name) const;
   int taskCount() const { return static_cast<int>(entries_.size()); }
@@ -171,7 +177,8 @@ class Controller {
   void correctSamples(const ProximityInput& proximity, const Eigen::VectorXd& q) noexcept;
   void assemble(double decay) noexcept;
   void rampDown() noexcept;
-  void markChange(Change change);
+  /// `level`: the highest-priority (smallest) level the change touches.
+  void markChange(Change change, int level);
 
   const model::Model& model_;
   ControllerSettings settings_;
@@ -185,16 +192,21 @@ class Controller {
 
   // Transition state.
   Change pending_ = Change::None;
+  /// The smallest level the pending changes touch, and the one the running blend started from:
+  /// the levels above it did not change, and the joint-space blend keeps out of their rows.
+  int pending_level_ = std::numeric_limits<int>::max();
+  int blend_level_ = 0;
   double blend_start_ = 0.0;
   std::vector<Eigen::VectorXd> offsets_;  ///< eq. 7 term per entry (max rows each)
   Eigen::VectorXd joint_blend_;           ///< q̇(τ⁻) − q̇ at τ, joint-space part
   bool blending_ = false;
-  /// Orthonormal rows spanning the constraint rows (tasks that keep their own continuity), up to
-  /// max_rows of them, and the blend term with their component removed.
-  Eigen::MatrixXd constraint_basis_;
+  /// Orthonormal rows spanning the held rows, up to max_rows of them, and the blend term with
+  /// their component removed. Held: the constraint rows (tasks that keep their own continuity)
+  /// and every row of the levels above blend_level_.
+  Eigen::MatrixXd held_basis_;
   Eigen::VectorXd blend_term_;
-  /// Removes from `v` its component along the constraint rows of this cycle's stack.
-  void removeConstraintComponent(Eigen::VectorXd& v) noexcept;
+  /// Removes from `v` its component along the held rows of this cycle's stack.
+  void removeHeldComponent(Eigen::VectorXd& v) noexcept;
 
   // hqp: the top level of joint bounds, on q̇ − `carried` (the part of q̇ added after the solve).
   void setJointBounds(const Eigen::VectorXd& carried) noexcept;
