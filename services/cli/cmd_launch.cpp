@@ -5,7 +5,7 @@
 // the log's path; the others are stopped; exit 2 for a configuration error, 1 otherwise. Then it
 // runs until Ctrl-C or until a service dies (exit 1), stopping all of them. With --record it
 // joins the system as a DDS participant, records the run until the scenario is done and writes
-// DIR/summary.json and DIR/timeseries.csv (recorder.hpp).
+// DIR/summary.json, DIR/timeseries.csv and the figures (recorder.hpp).
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>

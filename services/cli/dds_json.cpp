@@ -188,7 +188,15 @@ json toJson(const msg::ControllerStatus& m) {
           {"replies", replies},
           {"exact_pairs", m.exact_pairs()},
           {"transition", m.transition().to_string()},
-          {"dq_jump", m.dq_jump()}};
+          {"dq_jump", m.dq_jump()},
+          {"plain_jump", m.plain_jump()},
+          {"priority_violation", m.priority_violation()},
+          {"clamped_steps", m.clamped_steps()},
+          {"collision_overflow", m.collision_overflow()},
+          {"solver_iterations", m.solver_iterations()},
+          {"active_constraints", m.active_constraints()},
+          {"cap_reached", m.cap_reached()},
+          {"acceleration_bound_steps", m.acceleration_bound_steps()}};
 }
 
 json toJson(const msg::Health& m) {

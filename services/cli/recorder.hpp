@@ -1,8 +1,9 @@
 #pragma once
 // `clearance launch --record DIR`: a DDS participant beside the four services that records the
 // run (robot states, proximity frames, commands, the controller's status, health) and writes the
-// same summary.json keys as `clearance sim`, plus latency_us, deadline_misses and a histogram of
-// the proximity lag, and a timeseries.csv.
+// same summary.json keys as `clearance sim` (one writer: sequencer::summaryJson), plus latency_us,
+// deadline_misses and a histogram of the proximity lag, a timeseries.csv and sim's figures
+// (sequencer::writeFigures).
 
 #include <map>
 #include <memory>

@@ -11,6 +11,7 @@
 
 #include "clearance/config/error.hpp"
 #include "clearance/control/controller.hpp"
+#include "clearance/control/tasks.hpp"
 #include "clearance/sequencer/scenario.hpp"
 #include "clearance/sequencer/stack_editor.hpp"
 #include "clearance/sequencer/system.hpp"
@@ -70,6 +71,7 @@ int run(const ct::ServiceArgs& args) {
   std::deque<msg::CommandReply> replies;
   Eigen::VectorXd q(model.nq), v(model.nv);
   std::uint64_t seq = 0, deadline_misses = 0, corrected = 0;
+  long long cap_reached = 0;  // hqp: cycles with a level at its iteration cap
   int silent_periods = 0;
   const std::uint64_t pair_set_hash = ct::pairSetHash(system);
   bool hash_reported = false;
@@ -202,6 +204,20 @@ int run(const ct::ServiceArgs& args) {
                       : step.rows_changed ? std::string("constraint row")
                                           : std::string("resume"));
     status.dq_jump(step.stack_changed ? step.dq_jump : 0.0);
+    status.plain_jump(step.stack_changed ? step.plain_jump : 0.0);
+    status.priority_violation(step.priority_violation);
+    status.clamped_steps(controller.clampedSteps());
+    long long overflow = 0;
+    for (int i = 0; i < controller.taskCount(); ++i)
+      if (const auto* c = dynamic_cast<const cc::CollisionTask*>(&controller.task(i)))
+        overflow += c->overflowTotal();
+    status.collision_overflow(overflow);
+    const cc::SolveReport& solve = controller.solveReport();
+    if (solve.cap_reached) ++cap_reached;
+    status.solver_iterations(solve.iterations);
+    status.active_constraints(solve.active);
+    status.cap_reached(cap_reached);
+    status.acceleration_bound_steps(controller.accelerationBoundSteps());
     applied.clear();
     status_writer.write(status);
 

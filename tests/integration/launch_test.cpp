@@ -108,6 +108,14 @@ void expectFollowsSim(const std::string& out) {
     }
 
   const json& s = sim.summary;
+  // The record holds every key of sim's summary (the distributed run adds its own) and the
+  // same figures.
+  for (const auto& [key, value] : s.items())
+    EXPECT_TRUE(d.contains(key)) << "the record lacks sim's key '" << key << "'";
+  EXPECT_EQ(d["solver"]["name"], s["solver"]["name"]);
+  EXPECT_LE(d["support_foot_error"].get<double>(), 1e-3);
+  for (const char* f : {"distances.svg", "errors.svg", "gradients.svg", "gradients.csv"})
+    EXPECT_GT(testing::readFile(out + "/" + f).size(), 200u) << f;
   const double two_cycles = 2 * kDt + 1e-9;
   ASSERT_EQ(d["steps_reached"].size(), s["steps_reached"].size()) << d["steps_reached"].dump();
   for (std::size_t i = 0; i < s["steps_reached"].size(); ++i) {

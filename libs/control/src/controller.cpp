@@ -48,6 +48,18 @@ const char* faultName(Fault fault) {
   return "?";
 }
 
+double effectiveStopRamp(const model::Model& model, const ControllerSettings& settings) {
+  double vmax = 0.0;
+  for (const model::Joint& j : model.joints) {
+    if (j.v_index < 0 || j.type == model::JointType::Floating) continue;
+    const double limit = j.velocity_limit * settings.velocity_limit_scale;
+    if (std::isfinite(limit)) vmax = std::max(vmax, limit);
+  }
+  // The ramp sheds at most q̈_max·dt per step: it lengthens to ‖q̇_max‖∞ / q̈_max when the
+  // configured time is too short for the fastest joint.
+  return std::max(settings.stop_ramp, vmax / settings.max_acceleration);
+}
+
 Controller::Controller(const model::Model& model, ControllerSettings settings, int pair_capacity,
                        std::unique_ptr<StackSolver> solver)
     : model_(model),
@@ -84,16 +96,11 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
   const auto history = static_cast<std::size_t>(settings.staleness_states + 1);
   history_seq_.assign(history, ~std::uint64_t{0});
   history_q_.assign(history, model.neutralConfiguration());
-  double vmax = 0.0;
   for (const model::Joint& j : model.joints) {
     if (j.v_index < 0 || j.type == model::JointType::Floating) continue;
     velocity_limit_[j.v_index] = j.velocity_limit * settings.velocity_limit_scale;
-    if (std::isfinite(velocity_limit_[j.v_index]))
-      vmax = std::max(vmax, velocity_limit_[j.v_index]);
   }
-  // The ramp sheds at most q̈_max·dt per step: it lengthens to ‖q̇_max‖∞ / q̈_max when the
-  // configured time is too short for the fastest joint.
-  stop_ramp_ = std::max(settings.stop_ramp, vmax / settings.max_acceleration);
+  stop_ramp_ = effectiveStopRamp(model, settings);
   joint_bounds_ = settings.solver == SolverKind::Hqp;
   for (const model::Joint& j : model.joints) {
     if (j.v_index < 0) continue;

@@ -160,40 +160,57 @@ void Series::write(const std::string& dir, const SimResult& result,
     csv << "," << min_distance_[i];
     for (const auto& w : watch_distance_)
       csv << "," << w[i];
-    csv << "," << qdot_norm_[i] << "," << dq_step_[i] << "," << scale_[i] << "," << safety_[i] << ",";
+    csv << "," << qdot_norm_[i] << "," << dq_step_[i] << "," << scale_[i] << "," << safety_[i]
+        << ",";
     const auto e = events.find(i);
     if (e != events.end()) csv << "\"" << e->second << "\"";
     csv << "\n";
   }
+  FigureSeries f;
+  f.t = t_;
+  f.min_distance = min_distance_;
+  f.watch_names = watch_names_;
+  f.watch_distance = watch_distance_;
+  f.gradient = gradient_;
+  f.task_order = task_order;
+  f.task_error = task_error_;
+  writeFigures(dir, result.scenario, f);
+}
+
+void writeFigures(const std::string& dir, const std::string& scenario, const FigureSeries& s) {
+  const std::size_t n = s.t.size();
+  const std::vector<double>& t = s.t;
   std::vector<Curve> distances;
-  distances.push_back({"min over pairs", t_, min_distance_});
-  for (std::size_t w = 0; w < watch_names_.size(); ++w)
-    distances.push_back({watch_names_[w], t_, watch_distance_[w]});
+  distances.push_back({"min over pairs", t, s.min_distance});
+  for (std::size_t w = 0; w < s.watch_names.size(); ++w)
+    distances.push_back({s.watch_names[w], t, s.watch_distance[w]});
   std::ofstream(dir + "/distances.svg")
-      << svgPlot(result.scenario + ": distances", "t (s)", "distance (m)", distances);
+      << svgPlot(scenario + ": distances", "t (s)", "distance (m)", distances);
   std::vector<Curve> errors;
-  for (const auto& name : task_order) {
-    auto v = task_error_.at(name);
+  for (const auto& name : s.task_order) {
+    const auto it = s.task_error.find(name);
+    std::vector<double> v = it != s.task_error.end() ? it->second : std::vector<double>();
     v.resize(n, kNaN);
-    errors.push_back({name, t_, v});
+    errors.push_back({name, t, v});
   }
   std::ofstream(dir + "/errors.svg")
-      << svgPlot(result.scenario + ": task errors", "t (s)", "log10 |e|", errors, true);
-  if (!gradient_.empty() && !watch_names_.empty()) {
+      << svgPlot(scenario + ": task errors", "t (s)", "log10 |e|", errors, true);
+  const std::vector<std::vector<double>>& gradient = s.gradient;
+  if (!gradient.empty() && !s.watch_names.empty()) {
     std::ofstream g(dir + "/gradients.csv");
     g << std::setprecision(9);
     std::size_t nv = 0;
-    for (const auto& row : gradient_)
+    for (const auto& row : gradient)
       nv = std::max(nv, row.size());
     g << "time";
     for (std::size_t c = 0; c < nv; ++c)
       g << ",v" << c;
     g << "\n";
     std::vector<double> peak(nv, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      g << t_[i];
+    for (std::size_t i = 0; i < n && i < gradient.size(); ++i) {
+      g << t[i];
       for (std::size_t c = 0; c < nv; ++c) {
-        const double v = c < gradient_[i].size() ? gradient_[i][c] : 0.0;
+        const double v = c < gradient[i].size() ? gradient[i][c] : 0.0;
         g << "," << v;
         peak[c] = std::max(peak[c], std::abs(v));
       }
@@ -207,13 +224,14 @@ void Series::write(const std::string& dir, const SimResult& result,
               [&](std::size_t a, std::size_t b) { return peak[a] > peak[b]; });
     std::vector<Curve> curves;
     for (std::size_t k = 0; k < std::min<std::size_t>(8, nv); ++k) {
-      Curve c{"v" + std::to_string(order[k]), t_, {}};
+      Curve c{"v" + std::to_string(order[k]), t, {}};
       for (std::size_t i = 0; i < n; ++i)
-        c.y.push_back(order[k] < gradient_[i].size() ? gradient_[i][order[k]] : kNaN);
+        c.y.push_back(i < gradient.size() && order[k] < gradient[i].size() ? gradient[i][order[k]]
+                                                                           : kNaN);
       curves.push_back(std::move(c));
     }
-    std::ofstream(dir + "/gradients.svg") << svgPlot(
-        result.scenario + ": gradient of " + watch_names_[0], "t (s)", "dδ/dq (m/rad)", curves);
+    std::ofstream(dir + "/gradients.svg") << svgPlot(scenario + ": gradient of " + s.watch_names[0],
+                                                     "t (s)", "dδ/dq (m/rad)", curves);
   }
 }
 

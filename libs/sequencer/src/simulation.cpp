@@ -19,9 +19,6 @@
 #include "clearance/sequencer/walk.hpp"
 
 namespace clearance::sequencer {
-namespace {
-
-using Clock = std::chrono::steady_clock;
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -29,6 +26,10 @@ double percentile(std::vector<double> v, double p) {
   const auto i = static_cast<std::size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5));
   return v[i];
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
 
 struct ActiveFault {
   FaultSpec spec;

@@ -114,6 +114,11 @@ struct StepReport {
   double solver_time_us = 0.0;
 };
 
+/// The stop ramp (s) a controller with these settings uses: settings.stop_ramp, lengthened to
+/// the fastest joint's velocity limit over q̈_max when that is longer (the ramp sheds at most
+/// q̈_max·dt a step).
+double effectiveStopRamp(const model::Model& model, const ControllerSettings& settings);
+
 class Controller {
  public:
   /// `pair_capacity`: the number of pair keys of the proximity frames (keys are below it).

@@ -25,6 +25,22 @@ std::string svgPlot(const std::string& title, const std::string& x_label,
                     const std::string& y_label, const std::vector<Curve>& curves,
                     bool log_y = false);
 
+/// What the figures are drawn from, by step: `clearance sim` records it (Series) and so does
+/// the distributed run's recorder (`clearance launch --record`), from the topics.
+struct FigureSeries {
+  std::vector<double> t;             ///< s, scenario time
+  std::vector<double> min_distance;  ///< m, over the exact pairs (NaN: no frame)
+  std::vector<std::string> watch_names;
+  std::vector<std::vector<double>> watch_distance;  ///< by watched pair, then by step
+  std::vector<std::vector<double>> gradient;  ///< by step: the first watched pair's ∂δ/∂q (m/rad)
+  std::vector<std::string> task_order;
+  std::map<std::string, std::vector<double>> task_error;  ///< by task, then by step (NaN: absent)
+};
+
+/// DIR/distances.svg, DIR/errors.svg and, when a pair is watched, DIR/gradients.csv and
+/// DIR/gradients.svg (the 8 components that move most: the paper's Fig. 3-4).
+void writeFigures(const std::string& dir, const std::string& scenario, const FigureSeries& s);
+
 class Series {
  public:
   void add(double t, const control::Controller& controller, const control::ProximityInput& fresh,

@@ -97,4 +97,8 @@ SimResult runSimulation(const SimOptions& options);
 /// summary.json's document.
 std::string summaryJson(const SimResult& result, bool with_timing = true);
 
+/// The value at `fraction` (0: smallest, 0.5: median, 1: largest) of `values`, nearest rank; 0
+/// when empty.
+double percentile(std::vector<double> values, double fraction);
+
 }  // namespace clearance::sequencer
