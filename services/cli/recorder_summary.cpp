@@ -209,7 +209,6 @@ void Recorder::Impl::writeFigures() const {
   for (const auto& w : scenario.watch)
     f.watch_names.push_back(w.label);
   f.watch_distance.resize(scenario.watch.size());
-  f.task_order = task_order;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   for (const auto& [seq, row] : rows) {
     if (seq < start_seq) continue;
@@ -223,7 +222,7 @@ void Recorder::Impl::writeFigures() const {
       f.task_error[name].push_back(it != row.task_error.end() ? it->second : kNaN);
     }
   }
-  sequencer::writeFigures(out_dir, scenario.name, f);
+  sequencer::writeFigures(out_dir, scenario.name, f, task_order);
 }
 
 }  // namespace clearance::cli

@@ -92,22 +92,22 @@ void Series::add(double t, const control::Controller& controller,
                  const control::ProximityInput& fresh, const std::vector<PairRef>& watch,
                  const System& system, const proximity::ProximityData& data, double min_distance,
                  double qdot_norm, double dq_step, const control::StepReport& report) {
-  const std::size_t n = t_.size();
-  t_.push_back(t);
-  min_distance_.push_back(min_distance);
+  const std::size_t n = figures_.t.size();
+  figures_.t.push_back(t);
+  figures_.min_distance.push_back(min_distance);
   qdot_norm_.push_back(qdot_norm);
   dq_step_.push_back(dq_step);
   scale_.push_back(report.scale);
   safety_.push_back(control::safetyStateName(report.safety));
   for (int i = 0; i < controller.taskCount(); ++i) {
-    auto& v = task_error_[controller.task(i).name()];
+    auto& v = figures_.task_error[controller.task(i).name()];
     v.resize(n, kNaN);
     v.push_back(controller.task(i).errorNorm());
   }
-  if (watch_names_.empty())
+  if (figures_.watch_names.empty())
     for (const PairRef& p : watch) {
-      watch_names_.push_back(p.label);
-      watch_distance_.emplace_back();
+      figures_.watch_names.push_back(p.label);
+      figures_.watch_distance.emplace_back();
     }
   for (std::size_t w = 0; w < watch.size(); ++w) {
     double d = kNaN;
@@ -128,37 +128,37 @@ void Series::add(double t, const control::Controller& controller,
         }
       }
     }
-    watch_distance_[w].push_back(d);
+    figures_.watch_distance[w].push_back(d);
     if (w == 0)
-      gradient_.emplace_back(g ? std::vector<double>(g->data(), g->data() + g->size())
-                               : std::vector<double>());
+      figures_.gradient.emplace_back(g ? std::vector<double>(g->data(), g->data() + g->size())
+                                       : std::vector<double>());
   }
   (void)fresh;
 }
 
 void Series::write(const std::string& dir, const SimResult& result,
                    const std::vector<std::string>& task_order) const {
-  const std::size_t n = t_.size();
+  const std::size_t n = figures_.t.size();
   std::ofstream csv(dir + "/timeseries.csv");
   csv << std::setprecision(9) << "time";
   for (const auto& name : task_order)
     csv << ",error:" << name;
   csv << ",min_distance";
-  for (const auto& w : watch_names_)
+  for (const auto& w : figures_.watch_names)
     csv << ",distance:" << w;
   csv << ",qdot_norm,dq_step,scale,safety,event\n";
   std::map<std::size_t, std::string> events;
   for (const auto& tr : result.transitions)
     events[static_cast<std::size_t>(std::llround(tr.t / result.dt))] += tr.event;
   for (std::size_t i = 0; i < n; ++i) {
-    csv << t_[i];
+    csv << figures_.t[i];
     for (const auto& name : task_order) {
-      const auto& v = task_error_.at(name);
+      const auto& v = figures_.task_error.at(name);
       csv << ",";
       if (i < v.size() && std::isfinite(v[i])) csv << v[i];
     }
-    csv << "," << min_distance_[i];
-    for (const auto& w : watch_distance_)
+    csv << "," << figures_.min_distance[i];
+    for (const auto& w : figures_.watch_distance)
       csv << "," << w[i];
     csv << "," << qdot_norm_[i] << "," << dq_step_[i] << "," << scale_[i] << "," << safety_[i]
         << ",";
@@ -166,18 +166,11 @@ void Series::write(const std::string& dir, const SimResult& result,
     if (e != events.end()) csv << "\"" << e->second << "\"";
     csv << "\n";
   }
-  FigureSeries f;
-  f.t = t_;
-  f.min_distance = min_distance_;
-  f.watch_names = watch_names_;
-  f.watch_distance = watch_distance_;
-  f.gradient = gradient_;
-  f.task_order = task_order;
-  f.task_error = task_error_;
-  writeFigures(dir, result.scenario, f);
+  writeFigures(dir, result.scenario, figures_, task_order);
 }
 
-void writeFigures(const std::string& dir, const std::string& scenario, const FigureSeries& s) {
+void writeFigures(const std::string& dir, const std::string& scenario, const FigureSeries& s,
+                  const std::vector<std::string>& task_order) {
   const std::size_t n = s.t.size();
   const std::vector<double>& t = s.t;
   std::vector<Curve> distances;
@@ -187,7 +180,7 @@ void writeFigures(const std::string& dir, const std::string& scenario, const Fig
   std::ofstream(dir + "/distances.svg")
       << svgPlot(scenario + ": distances", "t (s)", "distance (m)", distances);
   std::vector<Curve> errors;
-  for (const auto& name : s.task_order) {
+  for (const auto& name : task_order) {
     const auto it = s.task_error.find(name);
     std::vector<double> v = it != s.task_error.end() ? it->second : std::vector<double>();
     v.resize(n, kNaN);

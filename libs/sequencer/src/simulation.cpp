@@ -393,6 +393,7 @@ void Run::record(double t, const control::ProximityInput& fresh) {
     }
   }
   if (collided) ++result_.collisions;
+  long long overflow = 0;  // over every collision task (ball_obstacle has two)
   for (int i = 0; i < controller_->taskCount(); ++i) {
     const control::Task& task = controller_->task(i);
     auto it = task_stats_.find(task.name());
@@ -405,8 +406,9 @@ void Run::record(double t, const control::ProximityInput& fresh) {
     }
     it->second.final_error = task.errorNorm();
     if (const auto* c = dynamic_cast<const control::CollisionTask*>(&task))
-      result_.collision_overflow = c->overflowTotal();
+      overflow += c->overflowTotal();
   }
+  result_.collision_overflow = overflow;
   // Feet tracking on floating-base robots: the support foot of the walk, or both when standing.
   for (const char* name : {"left_foot", "right_foot"}) {
     const auto* foot = dynamic_cast<const control::FrameTask*>(controller_->find(name));

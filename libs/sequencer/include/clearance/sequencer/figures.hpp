@@ -33,13 +33,13 @@ struct FigureSeries {
   std::vector<std::string> watch_names;
   std::vector<std::vector<double>> watch_distance;  ///< by watched pair, then by step
   std::vector<std::vector<double>> gradient;  ///< by step: the first watched pair's ∂δ/∂q (m/rad)
-  std::vector<std::string> task_order;
   std::map<std::string, std::vector<double>> task_error;  ///< by task, then by step (NaN: absent)
 };
 
-/// DIR/distances.svg, DIR/errors.svg and, when a pair is watched, DIR/gradients.csv and
-/// DIR/gradients.svg (the 8 components that move most: the paper's Fig. 3-4).
-void writeFigures(const std::string& dir, const std::string& scenario, const FigureSeries& s);
+/// DIR/distances.svg, DIR/errors.svg (the tasks in `task_order`) and, when a pair is watched,
+/// DIR/gradients.csv and DIR/gradients.svg (the 8 components that move most: Fig. 3-4).
+void writeFigures(const std::string& dir, const std::string& scenario, const FigureSeries& s,
+                  const std::vector<std::string>& task_order);
 
 class Series {
  public:
@@ -52,13 +52,10 @@ class Series {
              const std::vector<std::string>& task_order) const;
 
  private:
-  std::vector<double> t_, min_distance_, qdot_norm_;
+  FigureSeries figures_;  ///< what the figures are drawn from
+  std::vector<double> qdot_norm_;
   std::vector<double> dq_step_;  ///< ‖q̇_k − q̇_{k−1}‖∞ (rad/s)
   std::vector<double> scale_;    ///< the velocity-limit scaling of the step (1: none)
-  std::map<std::string, std::vector<double>> task_error_;
-  std::vector<std::string> watch_names_;
-  std::vector<std::vector<double>> watch_distance_;
-  std::vector<std::vector<double>> gradient_;  ///< first watched pair's ∂δ/∂q at each step
   std::vector<std::string> safety_;
 };
 
