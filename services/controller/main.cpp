@@ -207,11 +207,7 @@ int run(const ct::ServiceArgs& args) {
     status.plain_jump(step.stack_changed ? step.plain_jump : 0.0);
     status.priority_violation(step.priority_violation);
     status.clamped_steps(controller.clampedSteps());
-    long long overflow = 0;
-    for (int i = 0; i < controller.taskCount(); ++i)
-      if (const auto* c = dynamic_cast<const cc::CollisionTask*>(&controller.task(i)))
-        overflow += c->overflowTotal();
-    status.collision_overflow(overflow);
+    status.collision_overflow(cc::collisionOverflow(controller));
     const cc::SolveReport& solve = controller.solveReport();
     if (solve.cap_reached) ++cap_reached;
     status.solver_iterations(solve.iterations);

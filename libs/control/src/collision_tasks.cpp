@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 
+#include "clearance/control/controller.hpp"
 #include "clearance/control/tasks.hpp"
 
 namespace clearance::control {
@@ -239,6 +240,14 @@ void DistanceTask::update(const TaskContext& c) noexcept {
   error_[0] = distance_ - target_;
   jacobian_.row(0) = s->gradientVector(static_cast<int>(jacobian_.cols())).transpose();
   reference_[0] = -0.5 * gain_ * error_[0];
+}
+
+long long collisionOverflow(const Controller& controller) noexcept {
+  long long overflow = 0;
+  for (int i = 0; i < controller.taskCount(); ++i)
+    if (const auto* c = dynamic_cast<const CollisionTask*>(&controller.task(i)))
+      overflow += c->overflowTotal();
+  return overflow;
 }
 
 }  // namespace clearance::control

@@ -393,7 +393,6 @@ void Run::record(double t, const control::ProximityInput& fresh) {
     }
   }
   if (collided) ++result_.collisions;
-  long long overflow = 0;  // over every collision task (ball_obstacle has two)
   for (int i = 0; i < controller_->taskCount(); ++i) {
     const control::Task& task = controller_->task(i);
     auto it = task_stats_.find(task.name());
@@ -405,10 +404,8 @@ void Run::record(double t, const control::ProximityInput& fresh) {
       task_order_.push_back(task.name());
     }
     it->second.final_error = task.errorNorm();
-    if (const auto* c = dynamic_cast<const control::CollisionTask*>(&task))
-      overflow += c->overflowTotal();
   }
-  result_.collision_overflow = overflow;
+  result_.collision_overflow = control::collisionOverflow(*controller_);
   // Feet tracking on floating-base robots: the support foot of the walk, or both when standing.
   for (const char* name : {"left_foot", "right_foot"}) {
     const auto* foot = dynamic_cast<const control::FrameTask*>(controller_->find(name));

@@ -150,6 +150,7 @@ class CollisionTask final : public Task {
   /// a row every cycle.
   static constexpr double kHandOverMargin = 1e-3;
   enum class Form { Scalar, Multi };
+
   struct Settings {
     Form form = Form::Multi;
     int rows = 5;  ///< N_c (Multi)
@@ -197,6 +198,11 @@ class CollisionTask final : public Task {
   int active_count_ = 0;
   double cost_ = 0.0;
 };
+
+class Controller;
+/// Pairs active beyond their task's rows so far (eq. 18's N_c), over every collision task of the
+/// controller's stack. Allocates nothing.
+long long collisionOverflow(const Controller& controller) noexcept;
 
 /// Velocity dampers (Kanoun/Faverjon-Tournassoud, as mc_rtc's collision constraints): for each
 /// pair closer than its activation (influence) distance δ_i, the inequality row
