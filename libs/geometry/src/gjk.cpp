@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "clearance/geometry/distance.hpp"
 #include "minkowski.hpp"
@@ -180,6 +181,78 @@ void keepSubSimplex(const SubSimplex& sub, Simplex& simplex) {
 
 }  // namespace
 
+namespace {
+
+/// Newton steps of facingCentres between two tori, and the angle step (rad) at which they stop.
+/// From the alternated start the steps converge quadratically: 2-3 reach 1e-12 rad.
+constexpr int kCentreNewtonSteps = 5;
+constexpr double kCentreSettled = 1e-12;
+
+/// The unit normal (from b toward a, a's frame) along the line of the two patches' facing
+/// centres of curvature: each centre is the one facing the other (facingCentre). With at most
+/// one torus, one alternation is exact. For two tori it is the pair of circle points each
+/// farthest from the other, a critical point of f(θ, φ) = |c_a(θ) - c_b(φ)|^2 over the circles'
+/// angles: alternating converges only linearly there (each map's gain is about
+/// rho_circle / |c - M| ≈ 1 on STP-BVs), so Newton's method on (θ, φ) finishes it. `near_a` is
+/// a point near a's patch, to start from. NaN when the centres coincide.
+Vector3d facingCentres(const CentreCircle& circle_a, const CentreCircle& circle_b,
+                       const Vector3d& near_a) {
+  Vector3d cb = facingCentre(circle_b, near_a);
+  Vector3d ca = facingCentre(circle_a, cb);
+  cb = facingCentre(circle_b, ca);
+  const double ra = circle_a.radius, rb = circle_b.radius;
+  if (ra > 0.0 && rb > 0.0) {
+    // c_a = M_a + ra u_a, c_b = M_b + rb u_b with u unit and normal to its axis; t = axis x u.
+    Vector3d ua = (ca - circle_a.centre) / ra, ub = (cb - circle_b.centre) / rb;
+    for (int k = 0; k < kCentreNewtonSteps; ++k) {
+      const Vector3d ta = circle_a.axis.cross(ua), tb = circle_b.axis.cross(ub);
+      const Vector3d d = (circle_a.centre + ra * ua) - (circle_b.centre + rb * ub);
+      // Half the gradient and Hessian of f.
+      const double g0 = ra * d.dot(ta), g1 = -rb * d.dot(tb);
+      const double h00 = ra * (ra - d.dot(ua)), h11 = rb * (rb + d.dot(ub));
+      const double h01 = -ra * rb * ta.dot(tb);
+      const double det = h00 * h11 - h01 * h01;
+      // A maximum has a negative definite Hessian; elsewhere keep the alternated centres.
+      if (!(h00 < 0.0 && det > 0.0)) break;
+      const double step_a = -(h11 * g0 - h01 * g1) / det;
+      const double step_b = -(h00 * g1 - h01 * g0) / det;
+      if (!(std::abs(step_a) < 0.5 && std::abs(step_b) < 0.5)) break;
+      ua = (ua + step_a * ta).normalized();
+      ub = (ub + step_b * tb).normalized();
+      if (std::abs(step_a) + std::abs(step_b) <= kCentreSettled) break;
+    }
+    ca = circle_a.centre + ra * ua;
+    cb = circle_b.centre + rb * ub;
+  }
+  const Vector3d centres = ca - cb;
+  const double centres_norm = centres.norm();
+  if (!(centres_norm > 0.0)) return Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return centres / centres_norm;
+}
+
+}  // namespace
+
+bool CoreDifference::patchPairCertificate(const SupportVertex& last,
+                                          const DistanceSettings& settings,
+                                          SupportVertex& out) const {
+  CentreCircle circle_a, circle_b;
+  if (!a_.coreCentreCircle(hint_a_, circle_a) || !b_.coreCentreCircle(hint_b_, circle_b))
+    return false;
+  circle_b.centre = rotation_ab_ * circle_b.centre + translation_ab_;  // to a's frame
+  circle_b.axis = rotation_ab_ * circle_b.axis;
+  const Vector3d n = facingCentres(circle_a, circle_b, last.a);
+  if (!n.allFinite()) return false;
+  if (!a_.coreSupportOnHintPatch(-n, hint_a_, out.a)) return false;
+  if (!b_.coreSupportOnHintPatch(rotation_ab_.transpose() * n, hint_b_, out.b_local)) return false;
+  out.b = rotation_ab_ * out.b_local + translation_ab_;
+  out.w = out.a - out.b;
+  const double lower = n.dot(out.w);
+  if (!(lower > settings.touching_tolerance)) return false;
+  const double upper = out.w.norm();
+  return upper - lower <=
+         std::max(settings.absolute_tolerance, settings.relative_tolerance * upper);
+}
+
 // Plain GJK search directions (along -v) on purpose. Measured on the JVRC-1 STP-BV pair of the
 // proximity benchmark (R_WRIST_Y_S / WAIST_R_S, r = 5 mm, R = 1 m), default tolerances, mean GJK
 // iterations per query: warm 200 Hz trajectory plain 3.76, Nesterov momentum (Montaut et al.,
@@ -260,6 +333,18 @@ GjkOutcome runGjk(CoreDifference& difference, const DistanceCache& cache,
     for (int i = 0; i < simplex.size; ++i)
       repeated = repeated || (simplex.vertex[i].w == w.w);
     if (converged || repeated) {
+      kind = GjkOutcome::Kind::Separated;
+      break;
+    }
+    // The support's patches may already be the closest pair: on fine hulls (patches a few
+    // millimetres wide) GJK reaches them long before its linear tail on the curved patches meets
+    // the tolerance, and the certificate then ends the query exactly (see minkowski.hpp).
+    SupportVertex exact;
+    if (difference.patchPairCertificate(w, settings, exact)) {
+      simplex.vertex[0] = exact;
+      simplex.lambda[0] = 1.0;
+      simplex.size = 1;
+      v = exact.w;
       kind = GjkOutcome::Kind::Separated;
       break;
     }
@@ -362,17 +447,14 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
       cache.simplex_b[0] = pb_local;
       return CurvatureOutcome::kCertified;
     }
-    // Centres facing each other: a torus's depends on where the other centre is, so a's is
-    // taken facing b's and then b's facing a's (exact when at most one of them is a torus).
-    Vector3d cb = f.rotation_ab * cb_local + f.translation_ab;
-    a.coreCentreFacing(cache.hint_a, cb, ca);
-    if (b.coreCentreFacing(cache.hint_b, f.rotation_ab.transpose() * (ca - f.translation_ab),
-                           cb_local))
-      cb = f.rotation_ab * cb_local + f.translation_ab;
-    const Vector3d centres = ca - cb;
-    const double centres_norm = centres.norm();
-    if (!(centres_norm > 0.0)) return CurvatureOutcome::kMissed;
-    n = centres / centres_norm;
+    // Centres facing each other: a torus's depends on where the other centre is.
+    CentreCircle circle_a, circle_b;
+    if (!a.coreCentreCircle(cache.hint_a, circle_a) || !b.coreCentreCircle(cache.hint_b, circle_b))
+      return CurvatureOutcome::kMissed;
+    circle_b.centre = f.rotation_ab * circle_b.centre + f.translation_ab;
+    circle_b.axis = f.rotation_ab * circle_b.axis;
+    n = facingCentres(circle_a, circle_b, pa);
+    if (!n.allFinite()) return CurvatureOutcome::kMissed;
   }
   return CurvatureOutcome::kMissed;
 }

@@ -48,6 +48,18 @@ class CoreDifference {
     out.w = out.a - out.b;
   }
 
+  /// GJK's patch-pair certificate (gjk.cpp), from the patches of the last support `last` (the
+  /// hints).
+  /// When both cores are sphere patches there (ConvexShape::coreCentreCircle), the normal along
+  /// their facing centres of curvature, n = (c_a - c_b)/|c_a - c_b|, realises the distance of the
+  /// two patches. If -n lies in a's patch region and n in b's
+  /// (ConvexShape::coreSupportOnHintPatch), the supports at n are those patches' points, so n·(p_a
+  /// - p_b) is a true lower bound of the core distance and |p_a - p_b| an upper one. True, with
+  /// `out` the vertex (p_a, p_b), when that duality gap meets GJK's stopping rule with the cores
+  /// apart. Touches only the two patches the last support loaded.
+  bool patchPairCertificate(const SupportVertex& last, const DistanceSettings& settings,
+                            SupportVertex& out) const;
+
   /// The vertex of a's core point `a` (a's frame) and b's core point `b_local` (b's frame).
   void place(const Eigen::Vector3d& a, const Eigen::Vector3d& b_local, SupportVertex& out) const {
     out.a = a;

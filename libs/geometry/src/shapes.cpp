@@ -51,9 +51,14 @@ bool Sphere::coreSupportAndCentre(const Eigen::Vector3d& /*direction*/, SupportH
   return true;
 }
 
-bool Sphere::coreCentreFacing(const SupportHint& /*hint*/, const Eigen::Vector3d& /*toward*/,
-                              Eigen::Vector3d& centre) const {
-  centre.setZero();
+bool Sphere::coreCentreCircle(const SupportHint& /*hint*/, CentreCircle& circle) const {
+  circle = CentreCircle{};
+  return true;
+}
+
+bool Sphere::coreSupportOnHintPatch(const Eigen::Vector3d& /*direction*/,
+                                    const SupportHint& /*hint*/, Eigen::Vector3d& support) const {
+  support.setZero();
   return true;
 }
 

@@ -295,6 +295,12 @@ StpBv::StpBv(StpBvDescription description) : description_(std::move(description)
     patches_.push_back(patch);
   }
 
+  for (Limit& limit : limits_) {
+    const Patch& next = patches_[static_cast<std::size_t>(limit.next)];
+    limit.next_first = next.first_limit;
+    limit.next_count = next.limit_count;
+  }
+
   // Bounding sphere: a ball of radius <= rho containing the vertices contains their ball hull
   // (such a ball is an intersection of rho-balls), so the smallest enclosing sphere of the
   // vertices, grown by r, bounds the STP-BV. Otherwise (not a valid ball hull) fall back to a
@@ -466,23 +472,27 @@ int StpBv::locatePatch(const Eigen::Vector3d& v, int hint, int* steps) const {
 }
 
 int StpBv::walkFrom(const Eigen::Vector3d& v, int id, int max_steps, int* steps) const {
+  const Patch& start = patches_[static_cast<std::size_t>(id)];
+  const Limit* limit = limits_.data() + start.first_limit;
+  int count = start.limit_count;
   for (int step = 1; step <= max_steps; ++step) {
-    const Patch& patch = patches_[static_cast<std::size_t>(id)];
-    const Limit* limit = limits_.data() + patch.first_limit;
     double worst = kRegionTolerance;
-    int next = -1;
-    for (int k = 0; k < patch.limit_count; ++k) {
+    int across = -1;
+    for (int k = 0; k < count; ++k) {
       const double violation = limit[k].threshold - limit[k].axis.dot(v);
       if (violation > worst) {
         worst = violation;
-        next = limit[k].next;
+        across = k;
       }
     }
-    if (next < 0) {
+    if (across < 0) {
       if (steps != nullptr) *steps = step;
       return id;
     }
-    id = next;
+    const Limit& crossed = limit[across];
+    id = crossed.next;
+    count = crossed.next_count;
+    limit = limits_.data() + crossed.next_first;
   }
   if (steps != nullptr) *steps = max_steps;
   return -1;
@@ -519,19 +529,23 @@ bool StpBv::coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& 
   return true;
 }
 
-bool StpBv::coreCentreFacing(const SupportHint& hint, const Eigen::Vector3d& toward,
-                             Eigen::Vector3d& centre) const {
+bool StpBv::coreCentreCircle(const SupportHint& hint, CentreCircle& circle) const {
   if (hint.feature < 0 || hint.feature >= patchCount()) return false;
   const Patch& patch = patches_[static_cast<std::size_t>(hint.feature)];
-  centre = patch.center;
-  if (patch.kind != Kind::kTorus) return true;
-  // The support in direction v uses the circle point opposite v's part across the axis; at the
-  // optimum v lies along the line from that point to `toward`, so the point is opposite
-  // `toward`'s part across the axis.
-  const Eigen::Vector3d offset = toward - patch.center;
-  const Eigen::Vector3d across = offset - patch.axis * patch.axis.dot(offset);
-  const double across_norm = across.norm();
-  if (across_norm > 0.0) centre -= (patch.circle_radius / across_norm) * across;
+  circle.centre = patch.center;
+  circle.axis = patch.axis;
+  circle.radius = patch.kind == Kind::kTorus ? patch.circle_radius : 0.0;
+  return true;
+}
+
+bool StpBv::coreSupportOnHintPatch(const Eigen::Vector3d& direction, const SupportHint& hint,
+                                   Eigen::Vector3d& support) const {
+  if (hint.feature < 0 || hint.feature >= patchCount()) return false;
+  const Patch& patch = patches_[static_cast<std::size_t>(hint.feature)];
+  const Limit* limit = limits_.data() + patch.first_limit;
+  for (int k = 0; k < patch.limit_count; ++k)
+    if (limit[k].threshold - limit[k].axis.dot(direction) > kRegionTolerance) return false;
+  support = patchSupport(patch, direction);
   return true;
 }
 

@@ -23,6 +23,28 @@ struct BoundingSphere {
   double radius = 0.0;
 };
 
+/// Where the centres of curvature of a core patch lie (ConvexShape::coreCentreCircle), in the
+/// shape's frame: the circle of centre `centre`, unit normal `axis` and radius `radius` (m); a
+/// single point when the radius is 0.
+struct CentreCircle {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double radius = 0.0;
+};
+
+/// The centre of curvature of `circle`'s patch that faces the point `toward`. For a torus (an
+/// STP-BV edge, METHOD.md §1) the support in direction v lies on the generating sphere centred
+/// at the circle point opposite v's part across the axis, so at the optimum, where v points from
+/// that centre to `toward`, it is the circle point farthest from `toward`.
+inline Eigen::Vector3d facingCentre(const CentreCircle& circle, const Eigen::Vector3d& toward) {
+  if (circle.radius == 0.0) return circle.centre;
+  const Eigen::Vector3d offset = toward - circle.centre;
+  const Eigen::Vector3d across = offset - circle.axis * circle.axis.dot(offset);
+  const double across_norm = across.norm();
+  if (!(across_norm > 0.0)) return circle.centre;
+  return circle.centre - (circle.radius / across_norm) * across;
+}
+
 class ConvexShape {
  public:
   virtual ~ConvexShape() = default;
@@ -52,15 +74,26 @@ class ConvexShape {
     return false;
   }
 
-  /// The centre of curvature of the core patch that `hint` names (the last support's), facing
-  /// the point `toward` (shape frame): where the patch's centre depends on the direction (a
-  /// torus), the one on the line to `toward` at the optimum; elsewhere the patch's fixed centre.
-  /// Returns false for shapes without centres (the default). Must not allocate or throw.
-  virtual bool coreCentreFacing(const SupportHint& hint, const Eigen::Vector3d& toward,
-                                Eigen::Vector3d& centre) const {
+  /// The circle on which the centres of curvature of the core patch that `hint` names (the last
+  /// support's) lie: radius 0 for a sphere patch or a point (the fixed centre), a torus's circle of
+  /// centres otherwise (facingCentre below picks the one facing a point). Returns false for shapes
+  /// without centres (the default). Must not allocate or throw.
+  virtual bool coreCentreCircle(const SupportHint& hint, CentreCircle& circle) const {
     (void)hint;
-    (void)toward;
-    (void)centre;
+    (void)circle;
+    return false;
+  }
+
+  /// The core support in `direction` computed on the patch that `hint` names, without a search,
+  /// when `direction` lies in that patch's region (so the result is the true support); false
+  /// otherwise, and for shapes without patches (the default). GJK's patch-pair certificate uses
+  /// it (gjk.cpp): it must cost a few dot products, touching no other patch. Must not allocate or
+  /// throw.
+  virtual bool coreSupportOnHintPatch(const Eigen::Vector3d& direction, const SupportHint& hint,
+                                      Eigen::Vector3d& support) const {
+    (void)direction;
+    (void)hint;
+    (void)support;
     return false;
   }
 

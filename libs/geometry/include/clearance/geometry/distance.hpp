@@ -24,6 +24,12 @@
 //  * Curvature steps (DistanceSettings::curvature_steps): on a warm query of two sphere-patch
 //    cores (STP-BVs, spheres), Newton-like steps along the line of the centres of curvature
 //    usually certify the answer in one or two support queries, before GJK is needed at all.
+//  * Patch-pair certificate: at every GJK iteration on such cores, the two patches the support
+//    just found are tested as the closest pair (their facing centres give the normal; it must lie
+//    in both patches' regions and meet GJK's duality-gap rule). On fine hulls, whose patches are
+//    a few millimetres wide, GJK reaches the right pair long before its linear tail on the curved
+//    patches meets the tolerance: on two 5000-vertex bodies (clearance_tails_bench) separated
+//    queries took 9.7 support queries on average without it and 5.2 with it.
 //
 // Conventions. Everything the caller sees is in the world frame, metres. `normal` is a unit
 // vector such that translating shape a along +normal increases the signed distance (it points
@@ -65,7 +71,8 @@ struct DistanceSettings {
   /// Curvature steps tried before GJK on a warm query of two shapes whose cores are made of
   /// sphere patches (ConvexShape::coreSupportAndCentre): from the last normal n, the supports
   /// p_a = s_A(-n), p_b = s_B(n) and the centres of curvature c_a, c_b of their patches, facing
-  /// each other (ConvexShape::coreCentreFacing: a torus's centre depends on the other point).
+  /// each other (ConvexShape::coreCentreCircle, facingCentre: a torus's centre depends on the other
+  /// point; two tori's are solved by Newton's method, gjk.cpp).
   /// The closest points of two sphere patches lie on their line of centres, so
   /// n' = (c_a - c_b)/|c_a - c_b| is exact in one step once the patches are the right ones. A
   /// step is accepted only when its duality gap |p_a - p_b| - n·(p_a - p_b) meets GJK's stopping

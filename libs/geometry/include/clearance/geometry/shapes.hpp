@@ -27,8 +27,9 @@ class Sphere final : public ConvexShape {
   /// The core is the centre point itself.
   bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
                             Eigen::Vector3d& support, Eigen::Vector3d& centre) const override;
-  bool coreCentreFacing(const SupportHint& hint, const Eigen::Vector3d& toward,
-                        Eigen::Vector3d& centre) const override;
+  bool coreCentreCircle(const SupportHint& hint, CentreCircle& circle) const override;
+  bool coreSupportOnHintPatch(const Eigen::Vector3d& direction, const SupportHint& hint,
+                              Eigen::Vector3d& support) const override;
   double margin() const override { return radius_; }
   BoundingSphere boundingSphere() const override;
 

@@ -117,10 +117,12 @@ class StpBv final : public ConvexShape {
   /// the point of its circle of centres that the direction selects.
   bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
                             Eigen::Vector3d& support, Eigen::Vector3d& centre) const override;
-  /// For a torus, the point of its circle of centres opposite `toward` (the lemon surface's
-  /// generating sphere that faces it); for the spheres, their centre.
-  bool coreCentreFacing(const SupportHint& hint, const Eigen::Vector3d& toward,
-                        Eigen::Vector3d& centre) const override;
+  /// A torus's circle of centres; the spheres' fixed centre (radius 0).
+  bool coreCentreCircle(const SupportHint& hint, CentreCircle& circle) const override;
+  /// The hint's patch support when `direction` violates none of its region limits by more than
+  /// kRegionTolerance.
+  bool coreSupportOnHintPatch(const Eigen::Vector3d& direction, const SupportHint& hint,
+                              Eigen::Vector3d& support) const override;
   double margin() const override { return description_.r; }
   BoundingSphere boundingSphere() const override { return bounding_sphere_; }
 
@@ -179,11 +181,16 @@ class StpBv final : public ConvexShape {
   };
 
   /// A region limit in one uniform form: the patch's side is {v : axis·v >= threshold}; across it
-  /// lies patch `next` (runtime id).
+  /// lies patch `next` (runtime id), whose own limits are [next_first, next_first + next_count).
+  /// Carrying the neighbour's limit range here lets a walk step read one contiguous block (the
+  /// current patch's limits) instead of a patch and then its limits: on 5000-vertex bodies, whose
+  /// patch arrays far exceed L2, that is one dependent cache miss per step instead of two.
   struct Limit {
     Eigen::Vector3d axis;
     double threshold;
     std::int32_t next;
+    std::int32_t next_first = 0;
+    std::int32_t next_count = 0;
   };
 
   Eigen::Vector3d patchSupport(const Patch& patch, const Eigen::Vector3d& v) const;
