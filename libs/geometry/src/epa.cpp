@@ -24,6 +24,12 @@ constexpr int kMaxFaces = 2 * kEpaMaxVertices + 8;
 // A face whose doubled area is below this fraction of the product of two of its edge lengths is
 // a sliver with no reliable normal.
 constexpr double kSliverSine = 1e-10;
+// Warm seeding (runEpa's warm_outward, DistanceSettings::epa_seed_directions): the ring's tilt
+// (rad) from the last outward normal. A warm query's nearest boundary point has moved a little,
+// so the polytope starts with small faces around it and the main loop refines there, with
+// supports a patch or two apart (cheap walks), instead of first splitting GJK's tetrahedron with
+// directions that jump across both bodies. Tilts of 0.02 and 0.1 rad did no better.
+constexpr double kSeedTilt = 0.05;
 
 struct Face {
   std::array<int, 3> vertex;         ///< counter-clockwise seen from outside
@@ -242,10 +248,46 @@ Vector3d orthogonal(const Vector3d& u) {
   return u.cross(Vector3d::Unit(axis)).normalized();
 }
 
+/// Adds the supports at `outward` (unit) and at `ring` directions kSeedTilt around it to a valid
+/// polytope, each one that lies beyond a face (it is a point of A - B, so the polytope stays
+/// inside it). False if an expansion could not keep the topology valid.
+bool seedAround(CoreDifference& difference, const Vector3d& outward, int ring, double tolerance,
+                Polytope& polytope, int& iterations) {
+  const Vector3d u1 = orthogonal(outward);
+  const Vector3d u2 = outward.cross(u1);
+  for (int k = -1; k < ring && polytope.vertex_count < kMaxVertices; ++k) {
+    Vector3d direction = outward;
+    if (k >= 0) {
+      const double angle = k * (2.0 * M_PI / ring);
+      direction =
+          (outward + kSeedTilt * (std::cos(angle) * u1 + std::sin(angle) * u2)).normalized();
+    }
+    SupportVertex w;
+    difference.support(direction, w);
+    ++iterations;
+    int farthest = -1;
+    double beyond_most = polytope.coplanar_tolerance + tolerance;
+    for (int i = 0; i < polytope.face_count; ++i) {
+      const Face& face = polytope.faces[i];
+      if (!face.alive) continue;
+      const double beyond = face.normal.dot(w.w) - face.distance;
+      if (beyond > beyond_most) {
+        beyond_most = beyond;
+        farthest = i;
+      }
+    }
+    if (farthest < 0) continue;  // inside the polytope already
+    const int vertex = polytope.vertex_count++;
+    polytope.vertices[vertex] = w;
+    if (!polytope.expand(farthest, vertex)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
-                  const DistanceSettings& settings) {
+                  const DistanceSettings& settings, const Vector3d& warm_outward) {
   Polytope polytope;
   const double tolerance = settings.epa_absolute_tolerance;
   int iterations = 0;
@@ -364,6 +406,13 @@ EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
             Polytope::link(face, e, tetra_faces[f], other, h, tetra_faces[g]);
       }
     }
+
+  if (settings.epa_seed_directions > 0 && warm_outward.squaredNorm() > 0.0 &&
+      !seedAround(difference, warm_outward, settings.epa_seed_directions, tolerance, polytope,
+                  iterations)) {
+    // The topology broke while seeding (rare): start again from GJK's simplex, unseeded.
+    return runEpa(difference, gjk_simplex, settings);
+  }
 
   // Convergence tolerance of a face: the gap between its plane and the support beyond it.
   auto slack = [&](const Face& face) {

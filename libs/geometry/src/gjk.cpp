@@ -553,7 +553,10 @@ DistanceResult computeDistance(const ConvexShape& a, const Eigen::Isometry3d& po
   detail::EpaOutcome epa;
 
   if (gjk.kind == detail::GjkOutcome::Kind::Overlap) {
-    epa = detail::runEpa(difference, gjk.simplex, settings);
+    // The last normal points from b toward a, so the outward normal of A - B at the last
+    // witness is its opposite: EPA seeds its polytope around it (epa.cpp). Cold: no guess.
+    const Vector3d warm_outward = cache.valid ? Vector3d(-initial_normal) : Vector3d::Zero();
+    epa = detail::runEpa(difference, gjk.simplex, settings, warm_outward);
     final_simplex = &epa.support;
     core_distance = -epa.depth;
     normal = epa.normal;

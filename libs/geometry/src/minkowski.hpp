@@ -113,8 +113,11 @@ struct EpaOutcome {
 };
 
 /// Penetration depth of the cores, seeded with GJK's final simplex (which holds the origin or
-/// lies within touching_tolerance of it).
+/// lies within touching_tolerance of it). `warm_outward`, when not zero, is a unit guess of the
+/// outward normal of A - B at the nearest boundary point (the last query's): supports around it
+/// are added before the main loop (epa.cpp, kSeedTilt). The answer is EPA's either way.
 EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
-                  const DistanceSettings& settings);
+                  const DistanceSettings& settings,
+                  const Eigen::Vector3d& warm_outward = Eigen::Vector3d::Zero());
 
 }  // namespace clearance::geometry::detail

@@ -8,7 +8,7 @@ clearance_add_gtest(test_distance
   LIBS clearance_geometry)
 
 clearance_add_gtest(test_distance_curvature
-  SOURCES test_distance_curvature.cpp test_distance_certificate.cpp
+  SOURCES test_distance_curvature.cpp test_distance_fine_hulls.cpp
   LIBS clearance_geometry)
 
 clearance_add_gtest(test_distance_alloc

@@ -1,8 +1,9 @@
-// GJK's patch-pair certificate (gjk.cpp, distance.hpp) on fine STP-BVs: two float32 ellipsoid
-// hulls of 2000 vertices, whose patches are a few millimetres wide. It must end warm queries early
-// (measured on this test's path: 5.3 support queries a query without it, 3.1 with it) and never
-// change an answer: every result agrees with a cold query at a tight tolerance. Its building
-// block, StpBv::coreSupportOnHintPatch, answers only inside the hint's region, and then exactly.
+// Warm queries on fine STP-BVs: two float32 ellipsoid hulls of 2000 vertices, whose patches are a
+// few millimetres wide. GJK's patch-pair certificate (gjk.cpp) must end separated queries early
+// (measured on this test's path: 5.3 support queries a query without it, 3.1 with it), and EPA's
+// warm seeding (epa.cpp) deep ones; neither may change an answer: every result agrees with a
+// cold query. The certificate's building block, StpBv::coreSupportOnHintPatch, answers only
+// inside the hint's region, and then exactly.
 
 #include <gtest/gtest.h>
 
@@ -103,6 +104,43 @@ TEST_F(FineHulls, WarmQueriesEndEarlyAndAgreeWithAColdTightQuery) {
   // Without the certificate this path takes 5.3.
   EXPECT_LT(mean, 4.0);
   EXPECT_LT(worst_normal, 2e-3);
+}
+
+// EPA's warm seeding (DistanceSettings::epa_seed_directions): a warm deep query starts its
+// polytope around the last normal. Along a path that keeps the cores 0-2 cm into each other (a
+// feedback on the last depth, as in the tails benchmark) it needs far fewer supports than
+// without the seeding, and its depth is EPA's all the same: it agrees with a cold query's.
+TEST_F(FineHulls, WarmDeepQueriesSeedEpaAndAgreeWithColdOnes) {
+  DistanceSettings unseeded;
+  unseeded.epa_seed_directions = 0;
+  DistanceCache seeded_cache, unseeded_cache;
+  long seeded = 0, plain = 0;
+  int queries = 0;
+  double worst = 0.0, reach = 0.2, last = -0.02;
+  for (Eigen::Isometry3d pose : turningPath(800)) {
+    // Core depth 1 cm (signed distance -2 cm with both 5 mm margins), within +-1 cm.
+    reach += std::clamp(0.5 * (-0.02 + 0.01 * std::sin(0.05 * queries) - last), -0.002, 0.002);
+    pose.translation() *= reach / pose.translation().norm();
+    const auto r = computeDistance(*a_, Eigen::Isometry3d::Identity(), *b_, pose, seeded_cache);
+    const auto u =
+        computeDistance(*a_, Eigen::Isometry3d::Identity(), *b_, pose, unseeded_cache, unseeded);
+    DistanceCache fresh;
+    const auto ref = computeDistance(*a_, Eigen::Isometry3d::Identity(), *b_, pose, fresh);
+    last = r.distance;
+    ++queries;
+    if (ref.status != DistanceStatus::DeepPenetration) continue;
+    ASSERT_EQ(r.status, DistanceStatus::DeepPenetration);
+    // Both stop within 1e-6 of the depth (DistanceSettings::epa_relative_tolerance).
+    EXPECT_NEAR(r.distance, ref.distance, 2e-6 * std::abs(ref.distance) + 1e-12);
+    worst = std::max(worst, std::abs(r.distance - ref.distance));
+    seeded += r.iterations;
+    plain += u.iterations;
+  }
+  std::cout << "[ epa seeding ] " << queries << " queries: " << seeded << " support queries "
+            << "seeded, " << plain << " unseeded on the deep ones; largest depth difference "
+            << worst << " m\n";
+  EXPECT_GT(plain, 0);
+  EXPECT_LT(seeded, 0.8 * plain);
 }
 
 // coreSupportOnHintPatch answers exactly when the direction lies in the hint's region, and
