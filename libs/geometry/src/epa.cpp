@@ -61,6 +61,16 @@ class Polytope {
   /// otherwise leave a zero-area face between the vertex and that edge.
   double coplanar_tolerance = 0.0;
 
+  /// Empties the polytope (the arrays keep their stale contents, unread).
+  void reset() {
+    vertex_count = 0;
+    face_count = 0;
+    free_count = 0;
+    horizon_count = 0;
+    overflow = false;
+    coplanar_tolerance = 0.0;
+  }
+
   /// Creates face (i, j, k) in a free slot; -1 when out of slots or a sliver.
   int addFace(int i, int j, int k) {
     const Vector3d& p = vertices[i].w;
@@ -284,11 +294,11 @@ bool seedAround(CoreDifference& difference, const Vector3d& outward, int ring, d
   return true;
 }
 
-}  // namespace
-
-EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
-                  const DistanceSettings& settings, const Vector3d& warm_outward) {
-  Polytope polytope;
+/// One EPA run in `polytope` (empty on entry). Sets `seeding_failed` and returns early when the
+/// warm seeding broke the topology, for runEpa to start again unseeded.
+EpaOutcome runEpaIn(Polytope& polytope, CoreDifference& difference, const Simplex& gjk_simplex,
+                    const DistanceSettings& settings, const Vector3d& warm_outward,
+                    bool& seeding_failed) {
   const double tolerance = settings.epa_absolute_tolerance;
   int iterations = 0;
   for (int i = 0; i < gjk_simplex.size; ++i)
@@ -410,8 +420,8 @@ EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
   if (settings.epa_seed_directions > 0 && warm_outward.squaredNorm() > 0.0 &&
       !seedAround(difference, warm_outward, settings.epa_seed_directions, tolerance, polytope,
                   iterations)) {
-    // The topology broke while seeding (rare): start again from GJK's simplex, unseeded.
-    return runEpa(difference, gjk_simplex, settings);
+    seeding_failed = true;
+    return EpaOutcome{};
   }
 
   // Convergence tolerance of a face: the gap between its plane and the support beyond it.
@@ -441,6 +451,22 @@ EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
     if (!polytope.expand(nearest, new_vertex))
       return outcomeFromFace(polytope, best, slack(best), DistanceStatus::Degenerate, iterations);
   }
+}
+
+}  // namespace
+
+EpaOutcome runEpa(CoreDifference& difference, const Simplex& gjk_simplex,
+                  const DistanceSettings& settings, const Vector3d& warm_outward) {
+  // One polytope for both attempts: it is about 35 KB, and a control thread's stack should not
+  // hold two.
+  Polytope polytope;
+  bool seeding_failed = false;
+  EpaOutcome out =
+      runEpaIn(polytope, difference, gjk_simplex, settings, warm_outward, seeding_failed);
+  if (!seeding_failed) return out;
+  // The topology broke while seeding (rare): start again from GJK's simplex, unseeded.
+  polytope.reset();
+  return runEpaIn(polytope, difference, gjk_simplex, settings, Vector3d::Zero(), seeding_failed);
 }
 
 }  // namespace clearance::geometry::detail
