@@ -30,6 +30,9 @@ constexpr double kSliverSine = 1e-10;
 // supports a patch or two apart (cheap walks), instead of first splitting GJK's tetrahedron with
 // directions that jump across both bodies. Tilts of 0.02 and 0.1 rad did no better.
 constexpr double kSeedTilt = 0.05;
+// At most this many ring directions are used, whatever the setting asks, so that the main loop
+// keeps room in the polytope.
+constexpr int kMaxSeedDirections = 16;
 
 struct Face {
   std::array<int, 3> vertex;         ///< counter-clockwise seen from outside
@@ -418,7 +421,8 @@ EpaOutcome runEpaIn(Polytope& polytope, CoreDifference& difference, const Simple
     }
 
   if (settings.epa_seed_directions > 0 && warm_outward.squaredNorm() > 0.0 &&
-      !seedAround(difference, warm_outward, settings.epa_seed_directions, tolerance, polytope,
+      !seedAround(difference, warm_outward,
+                  std::min(settings.epa_seed_directions, kMaxSeedDirections), tolerance, polytope,
                   iterations)) {
     seeding_failed = true;
     return EpaOutcome{};

@@ -69,12 +69,12 @@ struct DistanceSettings {
   /// EPA iteration cap (one iteration = one new polytope vertex); at most kEpaMaxVertices - 4.
   int epa_max_iterations = 100;
   /// On a warm query, supports EPA adds around the last normal before its main loop: the one at
-  /// that normal and this many on a ring 0.05 rad around it (0 disables the seeding). Why: from
-  /// GJK's tetrahedron alone a warm query split it with directions that jump across both bodies,
-  /// and did worse than a cold one. Measured on two 5000-vertex bodies at core depths of 0-2 cm
-  /// (clearance_tails_bench): 46.5 support queries a deep query unseeded, 30.6 cold, 26.7
-  /// seeded with 4 (6 or 8: no better); the deep median 28 -> 13 us, p99 64 -> 41 us. Deeper
-  /// (3-14 cm, tests) it costs its 5 supports and saves about as many.
+  /// that normal and this many on a ring 0.05 rad around it (0 disables the seeding; at most 16
+  /// are used). Why: from GJK's tetrahedron alone a warm query split it with directions that
+  /// jump across both bodies, and did worse than a cold one. Measured on two 5000-vertex bodies
+  /// at core depths of 0-2 cm (clearance_tails_bench): 46.5 support queries a deep query
+  /// unseeded, 30.6 cold, 26.7 seeded with 4 (6 or 8: no better); the deep median 28 -> 13 us,
+  /// p99 64 -> 41 us. Deeper (3-14 cm, tests) it costs its 5 supports and saves about as many.
   int epa_seed_directions = 4;
   /// Curvature steps tried before GJK on a warm query of two shapes whose cores are made of
   /// sphere patches (ConvexShape::coreSupportAndCentre): from the last normal n, the supports
