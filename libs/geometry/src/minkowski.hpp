@@ -49,14 +49,13 @@ class CoreDifference {
   }
 
   /// GJK's patch-pair certificate (gjk.cpp), from the patches of the last support `last` (the
-  /// hints).
-  /// When both cores are sphere patches there (ConvexShape::coreCentreCircle), the normal along
-  /// their facing centres of curvature, n = (c_a - c_b)/|c_a - c_b|, realises the distance of the
-  /// two patches. If -n lies in a's patch region and n in b's
-  /// (ConvexShape::coreSupportOnHintPatch), the supports at n are those patches' points, so n·(p_a
-  /// - p_b) is a true lower bound of the core distance and |p_a - p_b| an upper one. True, with
-  /// `out` the vertex (p_a, p_b), when that duality gap meets GJK's stopping rule with the cores
-  /// apart. Touches only the two patches the last support loaded.
+  /// hints). When both cores are sphere patches there (ConvexShape::coreCentreCircle), the normal
+  /// n = (c_a - c_b)/|c_a - c_b| along their facing centres of curvature (two tori's by Newton's
+  /// method) realises the distance of the two patches. If -n lies in a's patch region and n in
+  /// b's (ConvexShape::coreSupportOnHintPatch), the supports there are those patches' points, so
+  /// n·(p_a - p_b) is a true lower bound of the core distance and |p_a - p_b| an upper one. True,
+  /// with `out` the vertex (p_a, p_b), when that duality gap meets GJK's stopping rule with the
+  /// cores apart. Touches only the two patches the last support loaded.
   bool patchPairCertificate(const SupportVertex& last, const DistanceSettings& settings,
                             SupportVertex& out) const;
 
