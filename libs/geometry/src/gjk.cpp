@@ -409,12 +409,14 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
   const ConvexShape& a = f.a;
   const ConvexShape& b = f.b;
   const double margin_a = f.margin_a, margin_b = f.margin_b;
+  // Only cores made of sphere patches (STP-BVs, spheres) have centres of curvature.
+  CentreCircle circle_a, circle_b;
+  if (!a.coreCentreCircle(cache.hint_a, circle_a) || !b.coreCentreCircle(cache.hint_b, circle_b))
+    return CurvatureOutcome::kMissed;
   for (int step = 0; step < steps; ++step) {
     ++tried;
-    Vector3d pa, ca, pb_local, cb_local;
-    if (!a.coreSupportAndCentre(-n, cache.hint_a, pa, ca)) return CurvatureOutcome::kMissed;
-    if (!b.coreSupportAndCentre(f.rotation_ab.transpose() * n, cache.hint_b, pb_local, cb_local))
-      return CurvatureOutcome::kMissed;
+    const Vector3d pa = a.coreSupport(-n, cache.hint_a);
+    const Vector3d pb_local = b.coreSupport(f.rotation_ab.transpose() * n, cache.hint_b);
     const Vector3d pb = f.rotation_ab * pb_local + f.translation_ab;
     const Vector3d separation = pa - pb;
     // n·(x - y) over x in A, y in B is smallest at (pa, pb): a lower bound of the core distance;
@@ -447,10 +449,10 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
       cache.simplex_b[0] = pb_local;
       return CurvatureOutcome::kCertified;
     }
-    // Centres facing each other: a torus's depends on where the other centre is.
-    CentreCircle circle_a, circle_b;
-    if (!a.coreCentreCircle(cache.hint_a, circle_a) || !b.coreCentreCircle(cache.hint_b, circle_b))
-      return CurvatureOutcome::kMissed;
+    // Centres facing each other, on the patches the supports just found: a torus's depends on
+    // where the other centre is.
+    a.coreCentreCircle(cache.hint_a, circle_a);
+    b.coreCentreCircle(cache.hint_b, circle_b);
     circle_b.centre = f.rotation_ab * circle_b.centre + f.translation_ab;
     circle_b.axis = f.rotation_ab * circle_b.axis;
     n = facingCentres(circle_a, circle_b, pa);

@@ -44,13 +44,6 @@ Eigen::Vector3d Sphere::coreSupport(const Eigen::Vector3d& /*direction*/,
   return Eigen::Vector3d::Zero();
 }
 
-bool Sphere::coreSupportAndCentre(const Eigen::Vector3d& /*direction*/, SupportHint& /*hint*/,
-                                  Eigen::Vector3d& support, Eigen::Vector3d& centre) const {
-  support.setZero();
-  centre.setZero();
-  return true;
-}
-
 bool Sphere::coreCentreCircle(const SupportHint& /*hint*/, CentreCircle& circle) const {
   circle = CentreCircle{};
   return true;

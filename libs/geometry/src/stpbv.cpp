@@ -504,31 +504,6 @@ Eigen::Vector3d StpBv::coreSupport(const Eigen::Vector3d& direction, SupportHint
   return patchSupport(patches_[static_cast<std::size_t>(id)], direction);
 }
 
-bool StpBv::coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
-                                 Eigen::Vector3d& support, Eigen::Vector3d& centre) const {
-  const int id = locatePatch(direction, hint.feature, nullptr);
-  hint.feature = id;
-  const Patch& patch = patches_[static_cast<std::size_t>(id)];
-  switch (patch.kind) {
-    case Kind::kSmallSphere:
-      centre = patch.center;
-      support = centre;
-      return true;
-    case Kind::kBigSphere:
-      centre = patch.center;
-      break;
-    case Kind::kTorus: {
-      const Eigen::Vector3d w = patch.axis * patch.axis.dot(direction) - direction;
-      const double w_norm = w.norm();
-      centre = patch.center;
-      if (w_norm > 0.0) centre += (patch.circle_radius / w_norm) * w;
-      break;
-    }
-  }
-  support = centre + patch.core_radius * direction;
-  return true;
-}
-
 bool StpBv::coreCentreCircle(const SupportHint& hint, CentreCircle& circle) const {
   if (hint.feature < 0 || hint.feature >= patchCount()) return false;
   const Patch& patch = patches_[static_cast<std::size_t>(hint.feature)];

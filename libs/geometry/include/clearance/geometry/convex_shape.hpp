@@ -60,23 +60,9 @@ class ConvexShape {
   /// A sphere containing the whole shape, margin included.
   virtual BoundingSphere boundingSphere() const = 0;
 
-  /// The core support in `direction` (as coreSupport) and the centre of the sphere that
-  /// osculates the core there, so that support = centre + radius * direction (radius 0 at a
-  /// point). Cores made of sphere patches and points (STP-BVs, spheres) have one for every
-  /// direction; the distance's curvature step uses it (distance.hpp). Returns false, leaving the
-  /// outputs unspecified, for shapes without one (the default). Must not allocate or throw.
-  virtual bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
-                                    Eigen::Vector3d& support, Eigen::Vector3d& centre) const {
-    (void)direction;
-    (void)hint;
-    (void)support;
-    (void)centre;
-    return false;
-  }
-
   /// The circle on which the centres of curvature of the core patch that `hint` names (the last
   /// support's) lie: radius 0 for a sphere patch or a point (the fixed centre), a torus's circle of
-  /// centres otherwise (facingCentre below picks the one facing a point). Returns false for shapes
+  /// centres otherwise (facingCentre picks the one facing a point). Returns false for shapes
   /// without centres (the default). Must not allocate or throw.
   virtual bool coreCentreCircle(const SupportHint& hint, CentreCircle& circle) const {
     (void)hint;

@@ -77,7 +77,7 @@ struct DistanceSettings {
   /// p99 64 -> 41 us. Deeper (3-14 cm, tests) it costs its 5 supports and saves about as many.
   int epa_seed_directions = 4;
   /// Curvature steps tried before GJK on a warm query of two shapes whose cores are made of
-  /// sphere patches (ConvexShape::coreSupportAndCentre): from the last normal n, the supports
+  /// sphere patches (ConvexShape::coreCentreCircle): from the last normal n, the supports
   /// p_a = s_A(-n), p_b = s_B(n) and the centres of curvature c_a, c_b of their patches, facing
   /// each other (ConvexShape::coreCentreCircle, facingCentre: a torus's centre depends on the other
   /// point; two tori's are solved by Newton's method, gjk.cpp).

@@ -25,8 +25,6 @@ class Sphere final : public ConvexShape {
 
   Eigen::Vector3d coreSupport(const Eigen::Vector3d& direction, SupportHint& hint) const override;
   /// The core is the centre point itself.
-  bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
-                            Eigen::Vector3d& support, Eigen::Vector3d& centre) const override;
   bool coreCentreCircle(const SupportHint& hint, CentreCircle& circle) const override;
   bool coreSupportOnHintPatch(const Eigen::Vector3d& direction, const SupportHint& hint,
                               Eigen::Vector3d& support) const override;

@@ -113,10 +113,6 @@ class StpBv final : public ConvexShape {
   explicit StpBv(StpBvDescription description);
 
   Eigen::Vector3d coreSupport(const Eigen::Vector3d& direction, SupportHint& hint) const override;
-  /// Every patch is spherical about a point: the vertex itself, the face's centre, or for a torus
-  /// the point of its circle of centres that the direction selects.
-  bool coreSupportAndCentre(const Eigen::Vector3d& direction, SupportHint& hint,
-                            Eigen::Vector3d& support, Eigen::Vector3d& centre) const override;
   /// A torus's circle of centres; the spheres' fixed centre (radius 0).
   bool coreCentreCircle(const SupportHint& hint, CentreCircle& circle) const override;
   /// The hint's patch support when `direction` violates none of its region limits by more than
