@@ -516,11 +516,9 @@ bool StpBv::coreCentreCircle(const SupportHint& hint, CentreCircle& circle) cons
 bool StpBv::coreSupportOnHintPatch(const Eigen::Vector3d& direction, const SupportHint& hint,
                                    Eigen::Vector3d& support) const {
   if (hint.feature < 0 || hint.feature >= patchCount()) return false;
-  const Patch& patch = patches_[static_cast<std::size_t>(hint.feature)];
-  const Limit* limit = limits_.data() + patch.first_limit;
-  for (int k = 0; k < patch.limit_count; ++k)
-    if (limit[k].threshold - limit[k].axis.dot(direction) > kRegionTolerance) return false;
-  support = patchSupport(patch, direction);
+  // A walk of one step answers only when the direction lies in the hint's region.
+  if (walkFrom(direction, hint.feature, 1, nullptr) < 0) return false;
+  support = patchSupport(patches_[static_cast<std::size_t>(hint.feature)], direction);
   return true;
 }
 
