@@ -394,6 +394,10 @@ struct CurvatureFrame {
   double margin_b;
 };
 
+/// Smallest turn of the normal (rad) from which the curvature steps estimate the bodies'
+/// effective radii by a secant: below it the supports' motion is rounding.
+constexpr double kSecantMinStep = 1e-9;
+
 enum class CurvatureOutcome {
   kCertified,   ///< `result` and `cache` hold the answer (GJK's duality-gap rule, or early exit)
   kMissed,      ///< no step was certified: GJK takes over
@@ -413,6 +417,9 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
   CentreCircle circle_a, circle_b;
   if (!a.coreCentreCircle(cache.hint_a, circle_a) || !b.coreCentreCircle(cache.hint_b, circle_b))
     return CurvatureOutcome::kMissed;
+  Vector3d previous_n = Vector3d::Zero(), previous_pa = Vector3d::Zero(),
+           previous_pb = Vector3d::Zero();
+  bool have_previous = false;
   for (int step = 0; step < steps; ++step) {
     ++tried;
     const Vector3d pa = a.coreSupport(-n, cache.hint_a);
@@ -455,8 +462,30 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
     b.coreCentreCircle(cache.hint_b, circle_b);
     circle_b.centre = f.rotation_ab * circle_b.centre + f.translation_ab;
     circle_b.axis = f.rotation_ab * circle_b.axis;
-    n = facingCentres(circle_a, circle_b, pa);
-    if (!n.allFinite()) return CurvatureOutcome::kMissed;
+    const Vector3d n_patch = facingCentres(circle_a, circle_b, pa);
+    if (!n_patch.allFinite()) return CurvatureOutcome::kMissed;
+    Vector3d next = n_patch;
+    Vector3d unused;
+    if (settings.curvature_secant && have_previous &&
+        !(a.coreSupportOnHintPatch(-n_patch, cache.hint_a, unused) &&
+          b.coreSupportOnHintPatch(f.rotation_ab.transpose() * n_patch, cache.hint_b, unused))) {
+      // The patches just found are not the closest pair: step toward centres placed by the
+      // curvature the last step measured (DistanceSettings::curvature_secant).
+      const Vector3d dn = n - previous_n;
+      const double dn2 = dn.squaredNorm();
+      if (dn2 > kSecantMinStep * kSecantMinStep) {
+        const double rho_a = std::max(0.0, -(pa - previous_pa).dot(dn) / dn2);
+        const double rho_b = std::max(0.0, (pb - previous_pb).dot(dn) / dn2);
+        const Vector3d centres = separation + (rho_a + rho_b) * n;  // c_a - c_b
+        const double length = centres.norm();
+        if (length > 0.0 && std::isfinite(length)) next = centres / length;
+      }
+    }
+    previous_n = n;
+    previous_pa = pa;
+    previous_pb = pb;
+    have_previous = true;
+    n = next;
   }
   return CurvatureOutcome::kMissed;
 }

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <vector>
 
@@ -104,6 +106,46 @@ TEST_F(FineHulls, WarmQueriesEndEarlyAndAgreeWithAColdTightQuery) {
   // Without the certificate this path takes 5.3.
   EXPECT_LT(mean, 4.0);
   EXPECT_LT(worst_normal, 2e-3);
+}
+
+// The secant curvature steps (DistanceSettings::curvature_secant): on patches this fine the
+// plain steps, aimed at the patches' own centres 1 m behind the surface, miss; steps aimed at
+// centres from the measured curvature certify more queries. Along the path above, brought to
+// 1 mm-5 cm of a, they must save support queries (measured: 4.1 a query with them, 4.5 without)
+// and answer the same: both are certified by one duality gap.
+TEST_F(FineHulls, SecantCurvatureStepsSaveSupportsAndAnswerTheSame) {
+  DistanceSettings plain;
+  plain.curvature_secant = false;
+  DistanceCache secant_cache, plain_cache;
+  long with_secant = 0, without = 0;
+  int queries = 0;
+  double worst = 0.0, reach = 0.27, last = 0.05;
+  for (Eigen::Isometry3d pose : turningPath(1500)) {
+    // The signed distance swept between 1 mm and 5 cm and back every 400 queries, at most
+    // 2 mm of approach a query (the tails benchmark's separated regime).
+    const int phase = queries % 400;
+    const double wanted = 0.001 + 0.049 * std::abs(phase - 200) / 200.0;
+    reach += std::clamp(0.5 * (wanted - last), -0.002, 0.002);
+    pose.translation() *= reach / pose.translation().norm();
+    const auto s = computeDistance(*a_, Eigen::Isometry3d::Identity(), *b_, pose, secant_cache);
+    const auto p =
+        computeDistance(*a_, Eigen::Isometry3d::Identity(), *b_, pose, plain_cache, plain);
+    ASSERT_EQ(s.status, DistanceStatus::Separated);
+    ASSERT_EQ(p.status, DistanceStatus::Separated);
+    const double core = p.distance + a_->margin() + b_->margin();
+    EXPECT_NEAR(s.distance, p.distance, 2e-6 * core);
+    worst = std::max(worst, std::abs(s.distance - p.distance));
+    last = s.distance;
+    with_secant += s.iterations;
+    without += p.iterations;
+    ++queries;
+  }
+  const double mean_secant = static_cast<double>(with_secant) / queries;
+  const double mean_plain = static_cast<double>(without) / queries;
+  std::cout << "[ secant ] " << queries << " warm queries: " << mean_secant
+            << " support queries each with the secant steps, " << mean_plain
+            << " without; largest distance difference " << worst << " m\n";
+  EXPECT_LT(mean_secant, 0.95 * mean_plain);
 }
 
 // EPA's warm seeding (DistanceSettings::epa_seed_directions): a warm deep query starts its

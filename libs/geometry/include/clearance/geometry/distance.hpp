@@ -95,6 +95,18 @@ struct DistanceSettings {
   /// at every query cost more than GJK alone (separated median 3.4 -> 2.2 us at 2000
   /// vertices, 4.3 -> 2.5 at 5000 with the back-off; clearance_tails_bench).
   int curvature_steps = 4;
+  /// From the second curvature step on, when the patches just found are not the closest pair,
+  /// step toward centres placed by the curvature the last step measured instead of the patches'
+  /// own: each support moved by about -rho_a dn (a) and rho_b dn (b) when the normal turned by
+  /// dn, so c_a - c_b = p_a - p_b + (rho_a + rho_b) n. Why: on a fine hull a patch's centre lies
+  /// R behind the surface while the body bends with its own radius (a few centimetres), so the
+  /// plain step to the next patch pair covers only about (rho_a + rho_b) / 2R of the way and the
+  /// steps miss. Measured on two bodies of 5000 hull vertices (clearance_tails_bench, same
+  /// runs): separated supports per query 5.2 -> 4.7, separated p99 7.8-8.0 -> 5.6-6.1 us, at 2000
+  /// vertices 5.2-5.7 -> 4.2-4.4 us; at 500, whose patches are coarser, the plain steps certify
+  /// more often (separated median 0.44 -> 0.54 us, p99 unchanged). The answer is certified by
+  /// the same duality gap either way, so this changes the work, never the result.
+  bool curvature_secant = true;
   /// Once a lower bound of the signed distance exceeds this (m), stop early: `distance` is then
   /// that lower bound (status EarlyExit). For broad phases that only need "far beyond α".
   double early_exit_distance = std::numeric_limits<double>::infinity();
