@@ -1,8 +1,9 @@
 // Warm queries on fine STP-BVs: two float32 ellipsoid hulls of 2000 vertices, whose patches are a
 // few millimetres wide. GJK's patch-pair certificate (gjk.cpp) must end separated queries early
-// (measured on this test's path: 5.3 support queries a query without it, 3.1 with it), and EPA's
-// warm seeding (epa.cpp) deep ones; neither may change an answer: every result agrees with a
-// cold query. The certificate's building block, StpBv::coreSupportOnHintPatch, answers only
+// (measured on this test's path: 5.3 support queries a query without it, 3.1 with it), the
+// secant curvature steps must save supports where the pair comes within millimetres, and EPA's
+// warm seeding (epa.cpp) must shorten deep queries; none may change an answer: every result
+// agrees with a cold query or with the run without it. The certificate's building block, StpBv::coreSupportOnHintPatch, answers only
 // inside the hint's region, and then exactly.
 
 #include <gtest/gtest.h>
