@@ -25,19 +25,35 @@ echo "demo: launching the four services (logs in $out/logs)"
 launch=$!
 trap 'kill -TERM $launch 2>/dev/null || true; wait $launch 2>/dev/null || true' INT TERM
 
-# Wait until the four answer, then, mid-run and from this separate process, lift the ball 5 cm
-# where the sequencer placed it (in the hand's path; its pose is on the obstacle topic).
+# Progress: the sequencer's steps as they fire (once the launcher has created its log).
+for _ in $(seq 1 600); do
+  [[ -e "$out/logs/sequencer.log" ]] && break
+  kill -0 $launch 2> /dev/null || break
+  sleep 0.05
+done
+tail -n +1 -f "$out/logs/sequencer.log" --pid=$launch 2> /dev/null | grep --line-buffered "step\|done" |
+  sed -u 's/^/demo: /' &
+
+# Wait until the four answer and read where the sequencer placed the ball (in the hand's path;
+# its pose is on the obstacle topic). Then, mid-run and from this separate process, lift it 5 cm
+# once the sequencer has fired the return swing (t = 3 s): a fixed moment of the scenario, so that
+# every run shows the same thing. (Lifted as soon as the commands above returned, at a moment that
+# varied from run to run, one run in two ended with the hand still held at the ball and the reach
+# task 1.07 cm from its target, success false.)
 for _ in $(seq 1 60); do
   "$bin/clearance" status --config "$config" --timeout 3 "${domain_args[@]}" > /dev/null 2>&1 && break
   kill -0 $launch 2> /dev/null || break
 done
 if pose=$("$bin/clearance" echo obstacles --config "$config" --count 1 --timeout 5 "${domain_args[@]}" 2> /dev/null); then
   moved=$(python3 -c 'import json,sys; o=json.loads(sys.argv[1]); p=o["pose"]; print(f"{p[0]:.3f},{p[1]:.3f},{p[2]+0.05:.3f}")' "$pose")
+  for _ in $(seq 1 600); do  # at most 30 s
+    grep -q "step return" "$out/logs/sequencer.log" 2> /dev/null && break
+    kill -0 $launch 2> /dev/null || break
+    sleep 0.05
+  done
   "$bin/clearance" pub obstacle move --config "$config" --name ball --radius 0.125 --position "$moved" \
     --activation 0.1 "${domain_args[@]}" && echo "demo: moved the ball to $moved from another process"
 fi
-# Progress: the sequencer's steps as they fire.
-tail -n +1 -f "$out/logs/sequencer.log" --pid=$launch 2> /dev/null | grep --line-buffered "step\|done" | sed 's/^/demo: /' &
 wait $launch && code=0 || code=$?
 trap - INT TERM
 python3 - "$out/summary.json" <<'PY'
