@@ -37,9 +37,8 @@ tail -n +1 -f "$out/logs/sequencer.log" --pid=$launch 2> /dev/null | grep --line
 # Wait until the four answer and read where the sequencer placed the ball (in the hand's path;
 # its pose is on the obstacle topic). Then, mid-run and from this separate process, lift it 5 cm
 # once the sequencer has fired the return swing (t = 3 s): a fixed moment of the scenario, so that
-# every run shows the same thing. (Lifted as soon as the commands above returned, at a moment that
-# varied from run to run, one run in two ended with the hand still held at the ball and the reach
-# task 1.07 cm from its target, success false.)
+# every run shows the same thing (README, "The two commands": lifted earlier, the hand can stay
+# held at the ball to the end of the run).
 for _ in $(seq 1 60); do
   "$bin/clearance" status --config "$config" --timeout 3 "${domain_args[@]}" > /dev/null 2>&1 && break
   kill -0 $launch 2> /dev/null || break
