@@ -417,9 +417,9 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
   CentreCircle circle_a, circle_b;
   if (!a.coreCentreCircle(cache.hint_a, circle_a) || !b.coreCentreCircle(cache.hint_b, circle_b))
     return CurvatureOutcome::kMissed;
+  // The last step's normal and supports (from step 1 on), for the secant.
   Vector3d previous_n = Vector3d::Zero(), previous_pa = Vector3d::Zero(),
            previous_pb = Vector3d::Zero();
-  bool have_previous = false;
   for (int step = 0; step < steps; ++step) {
     ++tried;
     const Vector3d pa = a.coreSupport(-n, cache.hint_a);
@@ -466,7 +466,7 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
     if (!n_patch.allFinite()) return CurvatureOutcome::kMissed;
     Vector3d next = n_patch;
     Vector3d unused;
-    if (settings.curvature_secant && have_previous &&
+    if (settings.curvature_secant && step > 0 &&
         !(a.coreSupportOnHintPatch(-n_patch, cache.hint_a, unused) &&
           b.coreSupportOnHintPatch(f.rotation_ab.transpose() * n_patch, cache.hint_b, unused))) {
       // The patches just found are not the closest pair: step toward centres placed by the
@@ -484,7 +484,6 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
     previous_n = n;
     previous_pa = pa;
     previous_pb = pb;
-    have_previous = true;
     n = next;
   }
   return CurvatureOutcome::kMissed;
