@@ -25,12 +25,18 @@ echo "demo: launching the four services (logs in $out/logs)"
 launch=$!
 trap 'kill -TERM $launch 2>/dev/null || true; wait $launch 2>/dev/null || true' INT TERM
 
+# Polls COMMAND... every 50 ms until it succeeds, the launcher exits, or 30 s have passed.
+wait_for() {
+  for _ in $(seq 1 600); do
+    "$@" && return 0
+    kill -0 $launch 2> /dev/null || return 1
+    sleep 0.05
+  done
+  return 1
+}
+
 # Progress: the sequencer's steps as they fire (once the launcher has created its log).
-for _ in $(seq 1 600); do
-  [[ -e "$out/logs/sequencer.log" ]] && break
-  kill -0 $launch 2> /dev/null || break
-  sleep 0.05
-done
+wait_for test -e "$out/logs/sequencer.log" || true
 tail -n +1 -f "$out/logs/sequencer.log" --pid=$launch 2> /dev/null | grep --line-buffered "step\|done" |
   sed -u 's/^/demo: /' &
 
@@ -45,11 +51,7 @@ for _ in $(seq 1 60); do
 done
 if pose=$("$bin/clearance" echo obstacles --config "$config" --count 1 --timeout 5 "${domain_args[@]}" 2> /dev/null); then
   moved=$(python3 -c 'import json,sys; o=json.loads(sys.argv[1]); p=o["pose"]; print(f"{p[0]:.3f},{p[1]:.3f},{p[2]+0.05:.3f}")' "$pose")
-  for _ in $(seq 1 600); do  # at most 30 s
-    grep -q "step return" "$out/logs/sequencer.log" 2> /dev/null && break
-    kill -0 $launch 2> /dev/null || break
-    sleep 0.05
-  done
+  wait_for grep -q "step return" "$out/logs/sequencer.log" || true
   "$bin/clearance" pub obstacle move --config "$config" --name ball --radius 0.125 --position "$moved" \
     --activation 0.1 "${domain_args[@]}" && echo "demo: moved the ball to $moved from another process"
 fi
