@@ -220,6 +220,15 @@ void CollisionTask::update(const TaskContext& c) noexcept {
   }
 }
 
+void CollisionTask::holdConstraintRows() noexcept {
+  if (settings_.form == Form::Scalar) {
+    if (scalar_.used(0)) reference_[0] += scalar_.holdOneCycle(0);
+    return;
+  }
+  for (int r = 0; r < pairs_.rows(); ++r)
+    if (pairs_.used(r)) reference_[r] += pairs_.holdOneCycle(r);
+}
+
 DistanceTask::DistanceTask(std::string name, int nv, PairKey pair, double target, double gain)
     : Task(std::move(name), 1, nv, gain), pair_(pair), target_(target) {}
 

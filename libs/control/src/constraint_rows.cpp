@@ -14,7 +14,9 @@ ConstraintRows::ConstraintRows(int rows, int keys, double leave_confirm)
       row_of_(static_cast<std::size_t>(keys), -1),
       key_of_(static_cast<std::size_t>(rows), kNone),
       offset_(static_cast<std::size_t>(rows), 0.0),
-      assigned_velocity_(static_cast<std::size_t>(rows), 0.0) {}
+      assigned_velocity_(static_cast<std::size_t>(rows), 0.0),
+      last_change_(static_cast<std::size_t>(rows), 0.0),
+      previous_change_(static_cast<std::size_t>(rows), 0.0) {}
 
 bool ConstraintRows::update(std::uint32_t key, bool enter, bool leave, double time,
                             bool lost) noexcept {
@@ -52,6 +54,7 @@ int ConstraintRows::assign(std::uint32_t key, double velocity, double regulation
     row_of_[key] = static_cast<int>(r);
     offset_[r] = velocity - regulation;
     assigned_velocity_[r] = velocity;
+    last_change_[r] = previous_change_[r] = 0.0;
     ++changes_.assigned;
     return static_cast<int>(r);
   }
@@ -72,6 +75,8 @@ int ConstraintRows::handOver(std::uint32_t victim, std::uint32_t key, double vel
   row_of_[key] = row;
   offset_[static_cast<std::size_t>(row)] = velocity - regulation;
   assigned_velocity_[static_cast<std::size_t>(row)] = velocity;
+  last_change_[static_cast<std::size_t>(row)] = previous_change_[static_cast<std::size_t>(row)] =
+      0.0;
   ++changes_.released;
   ++changes_.assigned;
   return row;
@@ -82,8 +87,19 @@ double ConstraintRows::reference(int row, double regulation, double braking_rate
   double& offset = offset_[static_cast<std::size_t>(row)];
   const double out = regulation + offset;
   const double step = braking_rate * dt;
+  const double before = offset;
   offset = offset > step ? offset - step : (offset < -step ? offset + step : 0.0);
+  previous_change_[static_cast<std::size_t>(row)] = last_change_[static_cast<std::size_t>(row)];
+  last_change_[static_cast<std::size_t>(row)] = offset - before;
   return out;
+}
+
+double ConstraintRows::holdOneCycle(int row) noexcept {
+  const auto r = static_cast<std::size_t>(row);
+  const double back = -previous_change_[r];
+  offset_[r] += back;
+  previous_change_[r] = 0.0;
+  return back;
 }
 
 double ConstraintRows::brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j,

@@ -497,6 +497,10 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   const auto t0 = Clock::now();
   if (pending_ != Change::None) {
     if (joint_bounds_) setJointBounds(blend_term_.setZero());
+    // This cycle outputs q̇(τ⁻): the constraint rows' braking waits for the next one rather
+    // than coming out there twice (ConstraintRows::holdOneCycle).
+    for (Entry& e : entries_)
+      e.task->holdConstraintRows();
     assemble(0.0);
     // The levels changed: a level's previous step may be another task's (Level::step_memory).
     solver_->forgetPreviousSteps();

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "clearance/control/constraint_rows.hpp"
 #include "clearance/control/controller.hpp"
 #include "clearance/control/tasks.hpp"
 #include "clearance/model/kinematics.hpp"
@@ -972,6 +973,34 @@ TEST(ControllerDistances, AStopAtTheBrakingFloorEndsWithoutALargerLastStep) {
             << ")\n";
   EXPECT_GT(median, 0.0);
   EXPECT_LE(last, 1.2 * sorted.back());
+}
+
+// A stack change outputs q̇(τ⁻) and puts the rest of its solve into the joint-space blend, whose
+// component along the constraint rows goes at the next cycle. A braking row's step of the change
+// cycle then came out together with the next cycle's (JVRC-1's head-gripper approach: 0.19
+// rad/s). holdOneCycle takes back the step the change cycle's reference holds, so that the row
+// asks what it asked the cycle before and its braking resumes one step at a time.
+TEST(ConstraintRows, HoldOneCycleMovesTheBrakingBackByOneCycle) {
+  constexpr double kRate = 10.0, kDt = 0.005, kStep = kRate * kDt;
+  control::ConstraintRows rows(1, 1);
+  ASSERT_TRUE(rows.update(0, true, false, 0.0));
+  ASSERT_EQ(rows.assign(0, 1.0, 0.0), 0);
+  // Nothing to take back on the cycle of the assignment.
+  EXPECT_EQ(rows.holdOneCycle(0), 0.0);
+  const double r0 = rows.reference(0, 0.0, kRate, kDt);
+  const double r1 = rows.reference(0, 0.0, kRate, kDt);
+  EXPECT_NEAR(r0 - r1, kStep, 1e-15);
+  // The change cycle: its reference asks one more step, which the hold takes back.
+  const double r2 = rows.reference(0, 0.0, kRate, kDt);
+  const double back = rows.holdOneCycle(0);
+  EXPECT_NEAR(back, kStep, 1e-15);
+  EXPECT_NEAR(r2 + back, r1, 1e-15);
+  EXPECT_EQ(rows.holdOneCycle(0), 0.0);  // a second hold in that cycle takes nothing more back
+  // Then one step a cycle again, from where the row stood before the change.
+  const double r3 = rows.reference(0, 0.0, kRate, kDt);
+  EXPECT_NEAR(r2 + back - r3, kStep, 1e-15);
+  const double r4 = rows.reference(0, 0.0, kRate, kDt);
+  EXPECT_NEAR(r3 - r4, kStep, 1e-15);
 }
 
 }  // namespace

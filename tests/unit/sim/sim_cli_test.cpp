@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "shared_data.hpp"
@@ -360,6 +362,29 @@ TEST(SimCli, BallObstacleEngagesTheBall) {
   for (const auto& p : s.summary["pairs"])
     engaged = engaged || (p["b"] == "ball" && p["engaged"].get<bool>());
   EXPECT_TRUE(engaged);
+}
+
+// The projection solver does not keep every step within q̈_max·dt (issue 6, README "Control
+// figures"); the runs that do are held to it, so that a change that breaks one is seen.
+TEST(SimCli, ProjectionRunsThatMeetTheStepBoundKeepIt) {
+  const std::pair<const char*, const char*> runs[] = {{"humanoid", "distance_head_gripper"},
+                                                      {"humanoid", "ball_obstacle"},
+                                                      {"humanoid", "fault_resume"},
+                                                      {"humanoid", "stuck"},
+                                                      {"jvrc1", "distance_head_gripper"},
+                                                      {"jvrc1", "two_contacts"},
+                                                      {"jvrc1", "walk"},
+                                                      {"jvrc1", "fault_resume"},
+                                                      {"jvrc1", "stuck"}};
+  for (const auto& [robot, name] : runs) {
+    SCOPED_TRACE(std::string(robot) + " " + name);
+    if (std::string(robot) == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;
+    const Sim s = runSim("--config " + deployment(robot) + " --scenario " + scenario(name));
+    ASSERT_TRUE(s.exit_code == 0 || s.exit_code == 1) << s.output;  // stuck fails by design
+    EXPECT_EQ(s.summary["collisions"].get<int>(), 0);
+    EXPECT_EQ(s.summary["limited_steps"].get<int>(), 0);
+    EXPECT_LE(s.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
+  }
 }
 
 // The hierarchical QP (issue 9) on the scenarios with contacts: velocity dampers hold the pairs

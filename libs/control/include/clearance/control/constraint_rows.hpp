@@ -57,6 +57,12 @@ class ConstraintRows {
   /// This cycle's reference of a row: regulation + the activation offset, which then relaxes
   /// toward zero by `braking_rate · dt`.
   double reference(int row, double regulation, double braking_rate, double dt) noexcept;
+  /// Moves the row's braking back by one cycle: takes back the relaxation that this cycle's
+  /// reference includes (the one the previous call applied), so that the row asks this cycle
+  /// the task velocity it asked the last one. Returns the change to add to this cycle's
+  /// reference. The controller calls it at a stack change, whose cycle outputs q̇(τ⁻): without
+  /// it the row's step of that cycle came out at the next one on top of that cycle's own.
+  double holdOneCycle(int row) noexcept;
   /// The activation offset a row still carries (task velocity units).
   double offset(int row) const { return offset_[static_cast<std::size_t>(row)]; }
   /// The task velocity the row's pair had when it took the row (assign, handOver).
@@ -109,6 +115,8 @@ class ConstraintRows {
   std::vector<std::uint32_t> key_of_;                ///< by row
   std::vector<double> offset_;                       ///< by row
   std::vector<double> assigned_velocity_;            ///< by row
+  /// By row: the change reference() made to the offset at its last call, and at the one before.
+  std::vector<double> last_change_, previous_change_;
   int overflow_ = 0;
   long long overflow_total_ = 0;
   Changes changes_;

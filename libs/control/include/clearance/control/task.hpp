@@ -63,6 +63,9 @@ class Task {
   /// task references and cannot push the new constraint's pair on (a joint-space blend there
   /// overrode the braking row and let JVRC-1 collide).
   virtual ConstraintRows::Changes changedRows() { return {}; }
+  /// At a stack change: each constraint row asks this cycle what it asked the last one, and its
+  /// braking resumes a cycle later (ConstraintRows::holdOneCycle).
+  virtual void holdConstraintRows() noexcept {}
   /// True for the constraints of the stack (collision avoidance): the levels below the first
   /// one holding a constraint are goals, whose steps the trust radius bounds.
   virtual bool isConstraint() const { return false; }

@@ -126,6 +126,9 @@ class JointLimitTask final : public Task {
   int activeJoints() const { return active_; }
   bool keepsOwnContinuity() const override { return true; }
   ConstraintRows::Changes changedRows() override { return row_.takeChanges(); }
+  void holdConstraintRows() noexcept override {
+    if (row_.used(0)) reference_[0] += row_.holdOneCycle(0);
+  }
 
  private:
   struct Bound {
@@ -166,6 +169,7 @@ class CollisionTask final : public Task {
   CollisionTask(std::string name, int nv, int pair_capacity, Settings settings);
   const char* type() const override { return "collision"; }
   bool keepsOwnContinuity() const override { return true; }
+  void holdConstraintRows() noexcept override;
   ConstraintRows::Changes changedRows() override {
     const auto a = pairs_.takeChanges(), b = scalar_.takeChanges();
     return {a.assigned + b.assigned, a.released + b.released};
