@@ -420,10 +420,15 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
   // The last step's normal and supports (from step 1 on), for the secant.
   Vector3d previous_n = Vector3d::Zero(), previous_pa = Vector3d::Zero(),
            previous_pb = Vector3d::Zero();
+  // The supports along n when the last step found them already (the step toward two patches'
+  // facing centres that both patches' regions hold: their patch supports are the supports).
+  bool supports_known = false;
+  Vector3d known_a = Vector3d::Zero(), known_b_local = Vector3d::Zero();
   for (int step = 0; step < steps; ++step) {
     ++tried;
-    const Vector3d pa = a.coreSupport(-n, cache.hint_a);
-    const Vector3d pb_local = b.coreSupport(f.rotation_ab.transpose() * n, cache.hint_b);
+    const Vector3d pa = supports_known ? known_a : a.coreSupport(-n, cache.hint_a);
+    const Vector3d pb_local =
+        supports_known ? known_b_local : b.coreSupport(f.rotation_ab.transpose() * n, cache.hint_b);
     const Vector3d pb = f.rotation_ab * pb_local + f.translation_ab;
     const Vector3d separation = pa - pb;
     // n·(x - y) over x in A, y in B is smallest at (pa, pb): a lower bound of the core distance;
@@ -456,6 +461,7 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
       cache.simplex_b[0] = pb_local;
       return CurvatureOutcome::kCertified;
     }
+    if (step + 1 == steps) break;  // no step left to take the next normal
     // Centres facing each other, on the patches the supports just found: a torus's depends on
     // where the other centre is.
     a.coreCentreCircle(cache.hint_a, circle_a);
@@ -465,10 +471,12 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
     const Vector3d n_patch = facingCentres(circle_a, circle_b, pa);
     if (!n_patch.allFinite()) return CurvatureOutcome::kMissed;
     Vector3d next = n_patch;
-    Vector3d unused;
-    if (settings.curvature_secant && step > 0 &&
-        !(a.coreSupportOnHintPatch(-n_patch, cache.hint_a, unused) &&
-          b.coreSupportOnHintPatch(f.rotation_ab.transpose() * n_patch, cache.hint_b, unused))) {
+    // When both patches hold n_patch, their supports are the next step's: kept, so that step
+    // walks nowhere (on a fine hull most certified queries end this way).
+    supports_known =
+        a.coreSupportOnHintPatch(-n_patch, cache.hint_a, known_a) &&
+        b.coreSupportOnHintPatch(f.rotation_ab.transpose() * n_patch, cache.hint_b, known_b_local);
+    if (settings.curvature_secant && step > 0 && !supports_known) {
       // The patches just found are not the closest pair: step toward centres placed by the
       // curvature the last step measured (DistanceSettings::curvature_secant).
       const Vector3d dn = n - previous_n;
