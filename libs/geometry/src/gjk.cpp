@@ -420,8 +420,7 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
   // The last step's normal and supports (from step 1 on), for the secant.
   Vector3d previous_n = Vector3d::Zero(), previous_pa = Vector3d::Zero(),
            previous_pb = Vector3d::Zero();
-  // The supports along n when the last step found them already (the step toward two patches'
-  // facing centres that both patches' regions hold: their patch supports are the supports).
+  // The supports along n, when the last step already has them (see below).
   bool supports_known = false;
   Vector3d known_a = Vector3d::Zero(), known_b_local = Vector3d::Zero();
   for (int step = 0; step < steps; ++step) {
@@ -471,8 +470,8 @@ CurvatureOutcome curvatureSteps(const CurvatureFrame& f, Eigen::Vector3d n, int 
     const Vector3d n_patch = facingCentres(circle_a, circle_b, pa);
     if (!n_patch.allFinite()) return CurvatureOutcome::kMissed;
     Vector3d next = n_patch;
-    // When both patches hold n_patch, their supports are the next step's: kept, so that step
-    // walks nowhere (on a fine hull most certified queries end this way).
+    // When both patches' regions hold n_patch, their supports along it are the next step's:
+    // kept, so that step walks nowhere.
     supports_known =
         a.coreSupportOnHintPatch(-n_patch, cache.hint_a, known_a) &&
         b.coreSupportOnHintPatch(f.rotation_ab.transpose() * n_patch, cache.hint_b, known_b_local);
