@@ -221,12 +221,7 @@ void CollisionTask::update(const TaskContext& c) noexcept {
 }
 
 void CollisionTask::holdConstraintRows() noexcept {
-  if (settings_.form == Form::Scalar) {
-    if (scalar_.used(0)) reference_[0] += scalar_.holdOneCycle(0);
-    return;
-  }
-  for (int r = 0; r < pairs_.rows(); ++r)
-    if (pairs_.used(r)) reference_[r] += pairs_.holdOneCycle(r);
+  (settings_.form == Form::Scalar ? scalar_ : pairs_).holdUsedRows(reference_);
 }
 
 DistanceTask::DistanceTask(std::string name, int nv, PairKey pair, double target, double gain)

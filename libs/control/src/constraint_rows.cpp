@@ -50,11 +50,7 @@ int ConstraintRows::assign(std::uint32_t key, double velocity, double regulation
   if (row_of_[key] >= 0) return row_of_[key];
   for (std::size_t r = 0; r < key_of_.size(); ++r) {
     if (key_of_[r] != kNone) continue;
-    key_of_[r] = key;
-    row_of_[key] = static_cast<int>(r);
-    offset_[r] = velocity - regulation;
-    assigned_velocity_[r] = velocity;
-    last_change_[r] = previous_change_[r] = 0.0;
+    startRow(r, key, velocity, regulation);
     ++changes_.assigned;
     return static_cast<int>(r);
   }
@@ -71,15 +67,19 @@ int ConstraintRows::handOver(std::uint32_t victim, std::uint32_t key, double vel
   const int row = row_of_[victim];
   if (row < 0 || row_of_[key] >= 0) return row_of_[key];
   row_of_[victim] = -1;
-  key_of_[static_cast<std::size_t>(row)] = key;
-  row_of_[key] = row;
-  offset_[static_cast<std::size_t>(row)] = velocity - regulation;
-  assigned_velocity_[static_cast<std::size_t>(row)] = velocity;
-  last_change_[static_cast<std::size_t>(row)] = previous_change_[static_cast<std::size_t>(row)] =
-      0.0;
+  startRow(static_cast<std::size_t>(row), key, velocity, regulation);
   ++changes_.released;
   ++changes_.assigned;
   return row;
+}
+
+void ConstraintRows::startRow(std::size_t row, std::uint32_t key, double velocity,
+                              double regulation) noexcept {
+  key_of_[row] = key;
+  row_of_[key] = static_cast<int>(row);
+  offset_[row] = velocity - regulation;
+  assigned_velocity_[row] = velocity;
+  last_change_[row] = previous_change_[row] = 0.0;
 }
 
 double ConstraintRows::reference(int row, double regulation, double braking_rate,
@@ -100,6 +100,11 @@ double ConstraintRows::holdOneCycle(int row) noexcept {
   offset_[r] += back;
   previous_change_[r] = 0.0;
   return back;
+}
+
+void ConstraintRows::holdUsedRows(Eigen::Ref<Eigen::VectorXd> references) noexcept {
+  for (int r = 0; r < rows(); ++r)
+    if (used(r)) references[r] += holdOneCycle(r);
 }
 
 double ConstraintRows::brakingRate(const Eigen::Ref<const Eigen::VectorXd>& j,

@@ -985,9 +985,13 @@ TEST(ConstraintRows, HoldOneCycleMovesTheBrakingBackByOneCycle) {
   control::ConstraintRows rows(1, 1);
   ASSERT_TRUE(rows.update(0, true, false, 0.0));
   ASSERT_EQ(rows.assign(0, 1.0, 0.0), 0);
-  // Nothing to take back on the cycle of the assignment.
-  EXPECT_EQ(rows.holdOneCycle(0), 0.0);
+  // Nothing to take back on the cycle of the assignment: its reference is the velocity itself.
   const double r0 = rows.reference(0, 0.0, kRate, kDt);
+  EXPECT_EQ(r0, 1.0);
+  Eigen::VectorXd references(1);
+  references << r0;
+  rows.holdUsedRows(references);
+  EXPECT_EQ(references[0], r0);
   const double r1 = rows.reference(0, 0.0, kRate, kDt);
   EXPECT_NEAR(r0 - r1, kStep, 1e-15);
   // The change cycle: its reference asks one more step, which the hold takes back.

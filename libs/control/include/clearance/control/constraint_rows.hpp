@@ -63,6 +63,8 @@ class ConstraintRows {
   /// reference. The controller calls it at a stack change, whose cycle outputs q̇(τ⁻): without
   /// it the row's step of that cycle came out at the next one on top of that cycle's own.
   double holdOneCycle(int row) noexcept;
+  /// holdOneCycle for every used row, applied to the task's references (one per row).
+  void holdUsedRows(Eigen::Ref<Eigen::VectorXd> references) noexcept;
   /// The activation offset a row still carries (task velocity units).
   double offset(int row) const { return offset_[static_cast<std::size_t>(row)]; }
   /// The task velocity the row's pair had when it took the row (assign, handOver).
@@ -107,6 +109,8 @@ class ConstraintRows {
  private:
   static constexpr char kInactive = 0, kActive = 1;
   static constexpr std::uint32_t kNone = 0xffffffffu;
+  /// Gives row `row` to `key`, its reference starting from the task velocity `velocity`.
+  void startRow(std::size_t row, std::uint32_t key, double velocity, double regulation) noexcept;
   std::vector<char> state_;                          ///< by key
   std::vector<double> since_, released_at_, dwell_;  ///< by key (s)
   std::vector<double> leaving_since_;                ///< by key (s); < 0: not leaving

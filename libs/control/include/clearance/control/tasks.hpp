@@ -126,9 +126,7 @@ class JointLimitTask final : public Task {
   int activeJoints() const { return active_; }
   bool keepsOwnContinuity() const override { return true; }
   ConstraintRows::Changes changedRows() override { return row_.takeChanges(); }
-  void holdConstraintRows() noexcept override {
-    if (row_.used(0)) reference_[0] += row_.holdOneCycle(0);
-  }
+  void holdConstraintRows() noexcept override { row_.holdUsedRows(reference_); }
 
  private:
   struct Bound {
