@@ -100,7 +100,9 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
       R = Rr.transpose() * R;
     }
     task->setTarget(p, R);
-    if (s.target.kind != TargetSpec::Kind::Current) applyTarget(*task, s.target, c);
+    // A target of rpy alone keeps the current position (Kind::Current) but sets the rotation.
+    if (s.target.kind != TargetSpec::Kind::Current || s.target.rotation)
+      applyTarget(*task, s.target, c);
     return task;
   }
   if (s.type == "com") {

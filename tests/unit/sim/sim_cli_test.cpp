@@ -487,6 +487,39 @@ TEST(SimCli, DamperOverridesApplyByPairPattern) {
   EXPECT_NE(refused.output.find("damper_overrides"), std::string::npos) << refused.output;
 }
 
+// A target of `rpy` alone sets the rotation and keeps the current position: pushed as a task, it
+// was once taken for `current` (the rotation dropped, the task's error 0 from the start).
+TEST(SimCli, AnOrientationTargetOfRpyAloneTurnsTheFrame) {
+  const std::string dir = testing::makeTempDir("sim-rpy-target");
+  const std::string file =
+      writeFile(dir, "turn.yaml",
+                "name: turn\n"
+                "duration: 3.0\n"
+                "tasks:\n"
+                "  - {name: left_foot, type: frame, frame: left_foot, level: 0}\n"
+                "  - {name: right_foot, type: frame, frame: right_foot, level: 0}\n"
+                "  - {name: posture, type: posture, level: 2, gain: 1.0}\n"
+                "steps:\n"
+                "  - name: turn\n"
+                "    when: {time: 0.1}\n"
+                "    do:\n"
+                "      - push: {name: turn, type: orientation, frame: right_gripper,\n"
+                "               target: {rpy: [0.0, -0.5, 0.0]}, level: 1, gain: 2.0}\n"
+                "success: [no_collision]\n");
+  const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + file);
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  const json* turn = nullptr;
+  for (const auto& t : s.summary["tasks"])
+    if (t["name"] == "turn") turn = &t;
+  ASSERT_NE(turn, nullptr) << s.output;
+  // The gripper hangs about 0.1 rad off the world's axes at the reference posture (the arm's
+  // 0.1 rad roll), so the target lies about 0.5 rad away.
+  const double initial = (*turn)["initial_error"].get<double>();
+  EXPECT_GT(initial, 0.45);
+  EXPECT_LT(initial, 0.6);
+  EXPECT_LT((*turn)["final_error"].get<double>(), 0.1 * initial);
+}
+
 TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
   for (const std::string robot : {"humanoid", "jvrc1"}) {
     if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;
