@@ -1,6 +1,7 @@
 #include "clearance/sequencer/scenario.hpp"
 
 #include <Eigen/Geometry>
+#include <map>
 #include <set>
 
 #include "clearance/config/error.hpp"
@@ -12,9 +13,19 @@ namespace {
 
 using config::YamlReader;
 
-const std::set<std::string> kTaskTypes = {"frame",        "position",  "orientation",
-                                          "com",          "posture",   "gaze",
-                                          "joint_limits", "collision", "distance"};
+/// Each task type and the fields it reads beyond name, type, level and gain. A field another
+/// type reads is refused too: a `margin` on a collision task or `axes` on a posture would
+/// otherwise be accepted and do nothing.
+const std::map<std::string, std::set<std::string>> kTaskFields = {
+    {"frame", {"frame", "reference_frame", "offset", "axes", "target"}},
+    {"position", {"frame", "reference_frame", "offset", "axes", "target"}},
+    {"orientation", {"frame", "reference_frame", "offset", "axes", "target"}},
+    {"com", {"axes", "target"}},
+    {"posture", {"joints", "target"}},
+    {"gaze", {"frame", "axis", "target"}},
+    {"joint_limits", {"margin"}},
+    {"collision", {"form", "rows", "pairs", "weights"}},
+    {"distance", {"pair", "target"}}};
 
 class ScenarioReader {
  public:
@@ -115,11 +126,22 @@ class ScenarioReader {
     t.name = in_.text(in_.require(node, "name", key + ".name", "a task name"), key + ".name");
     const YAML::Node type = in_.require(node, "type", key + ".type", "a task type");
     t.type = in_.text(type, key + ".type");
-    if (!kTaskTypes.count(t.type)) {
+    const auto fields = kTaskFields.find(t.type);
+    if (fields == kTaskFields.end()) {
       std::string list;
-      for (const auto& k : kTaskTypes)
+      for (const auto& [k, unused] : kTaskFields)
         list += (list.empty() ? "" : ", ") + k;
       in_.fail(type, key + ".type", "unknown task type '" + t.type + "'; expected one of " + list);
+    }
+    for (const auto& field : node) {
+      const std::string f = field.first.as<std::string>();
+      if (f == "name" || f == "type" || f == "level" || f == "gain" || fields->second.count(f))
+        continue;
+      std::string list = "name, type, level, gain";
+      for (const auto& k : fields->second)
+        list += ", " + k;
+      in_.fail(field.second, key + "." + f,
+               "not used by a " + t.type + " task (its fields: " + list + ")");
     }
     if (node["level"])
       t.level = static_cast<int>(in_.integer(node["level"], key + ".level", 0, 63));
@@ -128,8 +150,6 @@ class ScenarioReader {
         t.type == "frame" || t.type == "position" || t.type == "orientation" || t.type == "gaze";
     if (framed)
       t.link = frame(in_.require(node, "frame", key + ".frame", "a role or link"), key + ".frame");
-    else if (node["frame"])
-      in_.fail(node["frame"], key + ".frame", "not used by type " + t.type);
     if (node["reference_frame"])
       t.reference_link = frame(node["reference_frame"], key + ".reference_frame");
     if (node["offset"]) t.offset = in_.vector3(node["offset"], key + ".offset");
@@ -189,7 +209,6 @@ class ScenarioReader {
       t.pair = pair(in_.require(node, "pair", key + ".pair", "[A, B]"), key + ".pair", true);
     if (node["margin"]) t.margin = in_.nonNegative(node["margin"], key + ".margin");
     if (const auto w = node["weights"]) {
-      if (t.type != "collision") in_.fail(w, key + ".weights", "only collision tasks have weights");
       if (!w.IsSequence())
         in_.fail(w, key + ".weights", "expected a list of {pair: [A, B], weight: W}");
       for (const auto& item : w) {

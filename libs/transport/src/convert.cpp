@@ -477,15 +477,19 @@ void toMessage(const sequencer::Action& a, const sequencer::System& system, msg:
             com += std::string(com.empty() ? "" : ",") + names[i];
         axes = com;
       }
-      s.axes(axes);
+      // Only the fields the task's type reads: the receiving parser refuses the others.
+      const bool framed = t.type == "frame" || t.type == "position" || t.type == "orientation";
+      if (framed || t.type == "com") s.axes(axes);
       targetMessage(t.target, system, s.target());
       setVec3(s.axis(), t.axis);
       for (const int v : t.joints)
         for (const model::Joint& j : system.model().joints)
           if (j.v_index == v) s.joints().push_back(j.name);
-      s.form(t.form == control::CollisionTask::Form::Scalar ? "scalar" : "multi");
-      s.rows(t.rows.value_or(0));
-      s.pairs(t.pairs);
+      if (t.type == "collision") {
+        s.form(t.form == control::CollisionTask::Form::Scalar ? "scalar" : "multi");
+        s.rows(t.rows.value_or(0));
+        s.pairs(t.pairs);
+      }
       for (const auto& [pair, weight] : t.weights) {
         msg::PairWeight w;
         w.a(bodyName(system, pair.body_a));

@@ -558,6 +558,15 @@ TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
       {"pair.yaml:3", "not checked"});
   expectRefused(scenarioWith("field.yaml", "{name: a, type: com, level: 0, gian: 2}"),
                 {"field.yaml:3", "gian"});
+  // A field of another task type is refused, not ignored.
+  expectRefused(scenarioWith("posture-axes.yaml", "{name: a, type: posture, level: 0, axes: [x]}"),
+                {"posture-axes.yaml:3", "axes", "not used by a posture task",
+                 "name, type, level, gain, joints, target"});
+  expectRefused(
+      scenarioWith("collision-margin.yaml", "{name: a, type: collision, level: 0, margin: 0.1}"),
+      {"collision-margin.yaml:3", "margin", "not used by a collision task"});
+  expectRefused(scenarioWith("com-frame.yaml", "{name: a, type: com, level: 0, frame: head}"),
+                {"com-frame.yaml:3", "frame", "not used by a com task"});
   expectRefused("--proximity-lag 3", {"staleness"});
   expectRefused("--event grasp", {"NAME@T"});
 
