@@ -83,6 +83,9 @@ TEST_F(TaskCommands, MalformedCommandsAreRefusedWithTheirReasonAndChangeNothing)
        "number overflow"},
       {"level beyond the maximum", R"({"name":"bad_level","type":"posture","level":9})", 3,
        "level 9 is beyond the maximum"},
+      {"a field the type does not read",
+       R"({"name":"bad_field","type":"posture","level":4,"axes":["x"]})", 3,
+       "axes: not used by a posture task"},
       {"zero gain", R"({"name":"bad_gain0","type":"posture","level":4,"gain":0})", 3,
        "expected > 0"},
       {"negative gain", R"({"name":"bad_gainneg","type":"posture","level":4,"gain":-1})", 3,
@@ -151,8 +154,8 @@ TEST_F(TaskCommands, MalformedCommandsAreRefusedWithTheirReasonAndChangeNothing)
       ++refused;
       EXPECT_FALSE(r["reason"].get<std::string>().empty()) << r.dump();
     }
-  // 6 malformed pushes that reached the controller and the duplicate.
-  EXPECT_EQ(refused, 7) << last["replies"].dump();
+  // 7 malformed pushes that reached the controller and the duplicate.
+  EXPECT_EQ(refused, 8) << last["replies"].dump();
   std::string dead;
   EXPECT_TRUE(services.allRunning(dead)) << "died: " << dead;
   // The obstacle quaternion case is not here: `clearance pub obstacle` always sends the identity
