@@ -85,6 +85,13 @@ class ScenarioReader {
       in_.fail(node, key, "'" + v + "'; expected current, reference or a mapping");
     }
     in_.onlyKeys(node, key, {"position", "rpy", "offset", "obstacle", "frame"});
+    // One place: an absolute position, or an offset from the current point, a frame or an
+    // obstacle. A second one would be ignored.
+    if (node["position"] && (node["offset"] || node["frame"] || node["obstacle"]))
+      in_.fail(node["position"], key + ".position",
+               "an absolute position takes no offset, frame or obstacle");
+    if (node["frame"] && node["obstacle"])
+      in_.fail(node["obstacle"], key + ".obstacle", "a target is a frame or an obstacle, not both");
     if (node["offset"]) {
       t.kind = TargetSpec::Kind::Offset;
       t.position = in_.vector3(node["offset"], key + ".offset");
@@ -178,6 +185,11 @@ class ScenarioReader {
     }
     if (t.type == "gaze" && t.target.kind == TargetSpec::Kind::Current)
       in_.fail(node, key + ".target", "a gaze task needs a target point, obstacle or frame");
+    if (t.type == "posture" && node["target"] && !node["target"].IsScalar())
+      in_.fail(node["target"], key + ".target", "a posture's target is current or reference");
+    if ((t.type == "com" || t.type == "gaze") && t.target.rotation)
+      in_.fail(node["target"]["rpy"], key + ".target.rpy",
+               "a " + t.type + " target is a point: it has no rotation");
     if (node["axis"]) t.axis = in_.vector3(node["axis"], key + ".axis");
     if (!(t.axis.norm() > 0)) in_.fail(node["axis"], key + ".axis", "expected a non-zero vector");
     if (const auto j = node["joints"]) {

@@ -47,6 +47,11 @@ Eigen::Vector3d targetPoint(const TargetSpec& t, const Eigen::Vector3d& current,
 }
 
 void applyTarget(control::Task& task, const TargetSpec& target, const TaskBuildContext& c) {
+  const bool point =
+      target.kind != TargetSpec::Kind::Current && target.kind != TargetSpec::Kind::Reference;
+  if (target.rotation && !dynamic_cast<control::FrameTask*>(&task))
+    throw std::invalid_argument(std::string("a ") + task.type() +
+                                " target is a point: it has no rotation");
   if (auto* f = dynamic_cast<control::FrameTask*>(&task)) {
     const Eigen::Vector3d p = targetPoint(target, f->targetPosition(), c);
     f->setTarget(p, target.rotation ? *target.rotation : f->targetRotation());
@@ -55,6 +60,7 @@ void applyTarget(control::Task& task, const TargetSpec& target, const TaskBuildC
   } else if (auto* g = dynamic_cast<control::GazeTask*>(&task)) {
     g->setTarget(targetPoint(target, g->target(), c));
   } else if (auto* p = dynamic_cast<control::PostureTask*>(&task)) {
+    if (point) throw std::invalid_argument("a posture's target is current or reference");
     p->setTarget(target.kind == TargetSpec::Kind::Reference ? c.reference : *c.q);
   } else {
     throw std::invalid_argument(std::string("a ") + task.type() + " task has no target to move");

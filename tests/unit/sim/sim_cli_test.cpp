@@ -567,6 +567,32 @@ TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
       {"collision-margin.yaml:3", "margin", "not used by a collision task"});
   expectRefused(scenarioWith("com-frame.yaml", "{name: a, type: com, level: 0, frame: head}"),
                 {"com-frame.yaml:3", "frame", "not used by a com task"});
+  // A target names one place, and only what its task can take.
+  expectRefused(scenarioWith("two-places.yaml",
+                             "{name: a, type: position, frame: right_gripper, level: 0, "
+                             "target: {position: [0.3, 0, 1], offset: [0.1, 0, 0]}}"),
+                {"two-places.yaml:3", "target.position", "takes no offset, frame or obstacle"});
+  expectRefused(scenarioWith("posture-point.yaml",
+                             "{name: a, type: posture, level: 0, target: {offset: [0.1, 0, 0]}}"),
+                {"posture-point.yaml:3", "a posture's target is current or reference"});
+  expectRefused(
+      scenarioWith("com-rpy.yaml", "{name: a, type: com, level: 0, target: {rpy: [0, 0, 1]}}"),
+      {"com-rpy.yaml:3", "target.rpy", "a com target is a point: it has no rotation"});
+  // The same for a target moved by a step, which names its task only by name.
+  const auto moved = [&](const std::string& name, const std::string& action) {
+    return "--scenario " + writeFile(dir, name,
+                                     "name: x\ntasks:\n"
+                                     "  - {name: com, type: com, level: 0}\n"
+                                     "  - {name: posture, type: posture, level: 1}\n"
+                                     "steps:\n  - name: move\n    when: {time: 0.1}\n"
+                                     "    do:\n      - " +
+                                         action + "\n");
+  };
+  expectRefused(moved("move-com-rpy.yaml", "move_target: {name: com, target: {rpy: [0, 0, 1]}}"),
+                {"move-com-rpy.yaml:9", "a com target is a point: it has no rotation"});
+  expectRefused(
+      moved("move-posture.yaml", "move_target: {name: posture, target: {offset: [0.1, 0, 0]}}"),
+      {"move-posture.yaml:9", "a posture's target is current or reference"});
   expectRefused("--proximity-lag 3", {"staleness"});
   expectRefused("--event grasp", {"NAME@T"});
 
