@@ -358,8 +358,15 @@ void readProximity(const YamlReader& in, const YAML::Node& node, ProximityConfig
   if (const auto obs = node["obstacles"]) {
     if (!obs.IsSequence()) in.fail(obs, "proximity.obstacles", "expected a list");
     int i = 0;
-    for (const auto& o : obs)
-      out.obstacles.push_back(readObstacle(in, o, i++));
+    for (const auto& o : obs) {
+      out.obstacles.push_back(readObstacle(in, o, i));
+      for (int k = 0; k < i; ++k)
+        if (out.obstacles[static_cast<std::size_t>(k)].name == out.obstacles.back().name)
+          in.fail(o["name"] ? o["name"] : o, "proximity.obstacles[" + std::to_string(i) + "].name",
+                  "'" + out.obstacles.back().name + "' is already the name of obstacles[" +
+                      std::to_string(k) + "]; obstacle names are unique");
+      ++i;
+    }
     if (static_cast<int>(out.obstacles.size()) > out.max_obstacles)
       in.fail(obs, "proximity.obstacles", "more obstacles than max_obstacles");
   }

@@ -18,6 +18,13 @@ ProximitySetup buildProximitySetup(const DeploymentConfig& config) {
     if (j < 0 || m.joints[j].q_index < 0 || m.joints[j].type == model::JointType::Floating)
       throw ConfigError(config.path + ": robot.reference_posture." + joint +
                         ": no actuated joint of that name");
+    // The robot starts there in `sim`, and the posture task pulls toward it: a value outside
+    // the limits would drive the joint into its stop.
+    const model::Joint& jj = m.joints[static_cast<std::size_t>(j)];
+    if (value < jj.lower || value > jj.upper)
+      throw ConfigError(config.path + ": robot.reference_posture." + joint + ": " +
+                        std::to_string(value) + " is outside the joint's limits [" +
+                        std::to_string(jj.lower) + ", " + std::to_string(jj.upper) + "]");
   }
 
   const ProximityConfig& pc = config.proximity;

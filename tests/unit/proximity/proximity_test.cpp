@@ -282,6 +282,14 @@ TEST(DeploymentConfig, BadInputIsRefusedByName) {
   expectConfigError(robot + "proximity:\n  obstacles:\n    - {name: b, shape: cone, radius: 1}\n",
                     {"obstacles[0].shape", "cone"});
   expectConfigError(
+      robot +
+          "proximity:\n  obstacles:\n    - {name: b, shape: sphere, radius: 1}\n"
+          "    - {name: b, shape: sphere, radius: 2}\n",
+      {"deploy.yaml:6", "obstacles[1].name", "'b' is already the name of obstacles[0]"});
+  expectConfigError(
+      robot + "  reference_posture: {r_elbow_joint: 1.0}\n",
+      {"robot.reference_posture.r_elbow_joint", "1.000000 is outside the joint's limits", "0.035"});
+  expectConfigError(
       robot + "proximity:\n  obstacles:\n    - {name: b, shape: sphere, radius: -1}\n",
       {"obstacles[0].radius", "positive"});
   expectConfigError(
