@@ -24,6 +24,7 @@ void readRobot(const YamlReader& in, const YAML::Node& node, RobotConfig& out) {
   out.urdf = in.pathValue(node["urdf"], "robot.urdf");
   if (const auto p = node["package_paths"]) {
     if (!p.IsMap()) in.fail(p, "robot.package_paths", "expected a mapping NAME: DIR");
+    in.distinctKeys(p, "robot.package_paths");
     for (const auto& kv : p)
       out.package_paths[kv.first.as<std::string>()] =
           in.pathValue(kv.second, "robot.package_paths." + kv.first.as<std::string>());
@@ -32,12 +33,14 @@ void readRobot(const YamlReader& in, const YAML::Node& node, RobotConfig& out) {
     out.floating_base = in.boolean(f, "robot.floating_base");
   if (const auto r = node["reference_posture"]) {
     if (!r.IsMap()) in.fail(r, "robot.reference_posture", "expected a mapping JOINT: VALUE");
+    in.distinctKeys(r, "robot.reference_posture");
     for (const auto& kv : r)
       out.reference_posture[kv.first.as<std::string>()] =
           in.number(kv.second, "robot.reference_posture." + kv.first.as<std::string>());
   }
   if (const auto f = node["frames"]) {
     if (!f.IsMap()) in.fail(f, "robot.frames", "expected a mapping ROLE: LINK");
+    in.distinctKeys(f, "robot.frames");
     for (const auto& kv : f)
       out.frames[kv.first.as<std::string>()] =
           in.text(kv.second, "robot.frames." + kv.first.as<std::string>());
@@ -198,6 +201,7 @@ void readPairs(const YamlReader& in, const YAML::Node& node, PairsConfig& out) {
   }
   if (const auto g = node["groups"]) {
     if (!g.IsMap()) in.fail(g, "proximity.pairs.groups", "expected a mapping GROUP: [links...]");
+    in.distinctKeys(g, "proximity.pairs.groups");
     for (const auto& kv : g) {
       const std::string name = kv.first.as<std::string>();
       if (!kv.second.IsSequence())
@@ -310,6 +314,7 @@ void readProximity(const YamlReader& in, const YAML::Node& node, ProximityConfig
   if (const auto r = node["radii"]) out.radii = readRadii(in, r, "proximity.radii", out.radii);
   if (const auto o = node["overrides"]) {
     if (!o.IsMap()) in.fail(o, "proximity.overrides", "expected a mapping LINK: {r, R}");
+    in.distinctKeys(o, "proximity.overrides");
     for (const auto& kv : o) {
       const std::string link = kv.first.as<std::string>();
       out.overrides[link] = readRadii(in, kv.second, "proximity.overrides." + link, out.radii);
@@ -335,6 +340,7 @@ void readProximity(const YamlReader& in, const YAML::Node& node, ProximityConfig
       if (!links.IsMap())
         in.fail(links, "proximity.simplify.links",
                 "expected a mapping LINK: {max_error, max_vertices}");
+      in.distinctKeys(links, "proximity.simplify.links");
       for (const auto& kv : links) {
         const std::string link = kv.first.as<std::string>();
         out.simplify_links[link] =

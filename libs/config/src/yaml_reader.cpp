@@ -25,6 +25,7 @@ void YamlReader::fail(const YAML::Node& node, const std::string& key,
 void YamlReader::onlyKeys(const YAML::Node& map, const std::string& section,
                           const std::set<std::string>& allowed) const {
   if (!map.IsMap()) fail(map, section, "expected a mapping");
+  distinctKeys(map, section);
   for (const auto& kv : map) {
     const std::string key = kv.first.as<std::string>();
     if (!allowed.count(key)) {
@@ -34,6 +35,17 @@ void YamlReader::onlyKeys(const YAML::Node& map, const std::string& section,
       fail(kv.first, section.empty() ? key : section + "." + key,
            "unknown key; expected one of " + list);
     }
+  }
+}
+
+void YamlReader::distinctKeys(const YAML::Node& map, const std::string& section) const {
+  // YAML forbids a key twice in one mapping, but yaml-cpp keeps both and a lookup finds the
+  // first: the second would be read as written and ignored.
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    const std::string key = kv.first.as<std::string>();
+    if (!seen.insert(key).second)
+      fail(kv.first, section.empty() ? key : section + "." + key, "appears twice in one mapping");
   }
 }
 

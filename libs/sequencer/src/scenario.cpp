@@ -430,6 +430,10 @@ Scenario loadScenario(const std::string& path, const System& system) {
       Step step;
       step.line = item.Mark().line + 1;
       step.name = item["name"] ? in.text(item["name"], key + ".name") : key;
+      // `after` and `reached` name steps, and steps_reached reports them by name.
+      if (step_names.count(step.name))
+        in.fail(item["name"] ? item["name"] : item, key + ".name",
+                "step name '" + step.name + "' used twice");
       step.when =
           read.condition(in.require(item, "when", key + ".when", "a condition"), key + ".when");
       if (step.when.kind == Condition::Kind::After && !step_names.count(step.when.name))

@@ -286,6 +286,8 @@ TEST(DeploymentConfig, BadInputIsRefusedByName) {
           "proximity:\n  obstacles:\n    - {name: b, shape: sphere, radius: 1}\n"
           "    - {name: b, shape: sphere, radius: 2}\n",
       {"deploy.yaml:6", "obstacles[1].name", "'b' is already the name of obstacles[0]"});
+  expectConfigError(robot + "  frames: {head: head_link, head: base_link}\n",
+                    {"deploy.yaml:3", "robot.frames.head", "appears twice in one mapping"});
   expectConfigError(
       robot + "  reference_posture: {r_elbow_joint: 1.0}\n",
       {"robot.reference_posture.r_elbow_joint", "1.000000 is outside the joint's limits", "0.035"});

@@ -578,6 +578,19 @@ TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
   expectRefused(
       scenarioWith("com-rpy.yaml", "{name: a, type: com, level: 0, target: {rpy: [0, 0, 1]}}"),
       {"com-rpy.yaml:3", "target.rpy", "a com target is a point: it has no rotation"});
+  // A key twice in one mapping (yaml-cpp keeps both, a lookup finds the first) and a step name
+  // twice (`after`, `reached` and steps_reached name steps).
+  expectRefused("--scenario " + writeFile(dir, "twice.yaml",
+                                          "name: x\nduration: 1\nduration: 2\ntasks:\n"
+                                          "  - {name: posture, type: posture, level: 0}\n"),
+                {"twice.yaml:3", "duration: appears twice in one mapping"});
+  expectRefused(
+      "--scenario " + writeFile(dir, "step-twice.yaml",
+                                "name: x\ntasks:\n  - {name: posture, type: posture, level: 0}\n"
+                                "steps:\n"
+                                "  - {name: a, when: {time: 0.1}, do: [{remove: posture}]}\n"
+                                "  - {name: a, when: {time: 0.2}, do: [{remove: posture}]}\n"),
+      {"step-twice.yaml:6", "steps[1].name", "step name 'a' used twice"});
   // The same for a target moved by a step, which names its task only by name.
   const auto moved = [&](const std::string& name, const std::string& action) {
     return "--scenario " + writeFile(dir, name,
