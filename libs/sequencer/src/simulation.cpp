@@ -1,5 +1,7 @@
 #include "clearance/sequencer/simulation.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -489,6 +491,14 @@ void Run::finish() {
 
 SimResult runSimulation(const SimOptions& options) {
   config::DeploymentConfig deployment = config::loadDeploymentConfig(options.deployment);
+  if (!options.out_dir.empty()) {
+    // Before the run, not after it: a folder that cannot be written would lose the whole run.
+    std::error_code error;
+    std::filesystem::create_directories(options.out_dir, error);
+    if (error || ::access(options.out_dir.c_str(), W_OK) != 0)
+      throw config::ConfigError("--out " + options.out_dir + ": cannot write there (" +
+                                (error ? error.message() : std::string("not writable")) + ")");
+  }
   if (options.volumes == "hull")
     deployment.proximity.volumes = config::ProximityConfig::Volumes::Hull;
   else if (options.volumes == "stpbv")

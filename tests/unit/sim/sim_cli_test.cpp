@@ -607,6 +607,8 @@ TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
       moved("move-posture.yaml", "move_target: {name: posture, target: {offset: [0.1, 0, 0]}}"),
       {"move-posture.yaml:9", "a posture's target is current or reference"});
   expectRefused("--proximity-lag 3", {"staleness"});
+  // An output folder that cannot be written is refused before the run, not after it.
+  expectRefused("--out /proc/clearance-sim-out", {"--out /proc/clearance-sim-out", "cannot write"});
   expectRefused("--event grasp", {"NAME@T"});
 
   // A misspelt section is refused, not ignored.
