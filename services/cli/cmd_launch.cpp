@@ -49,6 +49,16 @@ int runLaunch(const std::vector<std::string>& argv) {
                                                   ("clearance-launch-" + std::to_string(getpid())))
                                                      .string()
                                                : (std::filesystem::path(record) / "logs").string());
+  // Before anything starts: a folder that cannot be written would lose the whole run.
+  for (const std::string& dir : {record, options.logs}) {
+    if (dir.empty()) continue;
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error || access(dir.c_str(), W_OK) != 0)
+      throw UsageError(std::string(dir == record ? "--record " : "--logs ") + dir +
+                       ": cannot write there (" +
+                       (error ? error.message() : std::string("not writable")) + ")");
+  }
   struct sigaction sa {};
   sa.sa_handler = onInterrupt;
   sigemptyset(&sa.sa_mask);

@@ -265,6 +265,19 @@ TEST_F(Launch, ACrashedServiceStopsTheOthersAndItsSharedMemoryIsCleaned) {
     EXPECT_TRUE(shm_before.count(f) || live.count(f)) << "/dev/shm/" << f << " is left\n" << log;
 }
 
+// A record folder that cannot be written is refused before any service starts (exit 2, the
+// folder named), not found unwritable at the end of the run.
+TEST_F(Launch, AnUnwritableRecordFolderIsRefusedBeforeAnythingStarts) {
+  const auto r = testing::runCommand(testing::cli() + " launch --config " + deploymentPath() +
+                                         " --record /proc/clearance-launch-record --timeout 5",
+                                     true);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--record /proc/clearance-launch-record: cannot write there"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("ready"), std::string::npos) << r.output;
+}
+
 TEST_F(Launch, BallScenarioAsFourProcessesFollowsTheInProcessRun) {
   const std::string out = testing::makeTempDir("launch-ball");
   const auto run = testing::runCommand(testing::shellEnv(testing::testDomain(30)) + testing::cli() +
