@@ -17,6 +17,7 @@
 
 #include "clearance/config/deployment.hpp"
 #include "clearance/transport/clock.hpp"
+#include "clearance/transport/convert.hpp"
 #include "clearance/transport/participant.hpp"
 #include "clearance/transport/reader.hpp"
 #include "clearance/transport/writer.hpp"
@@ -96,16 +97,6 @@ bool waitForWorldKeeper(ct::Reader<msg::Obstacle>& echoes, ct::Reader<msg::Healt
 
 int pubObstacle(const std::string& verb, const Args& args) {
   const auto deployment = config::loadDeploymentConfig(args.require("config"));
-  ct::Participant participant(deployment.dds, domainOption(args), "clearance_pub");
-  ct::Writer<msg::Obstacle> writer(participant);
-  // Add and move read the echo of the world keeper; remove creates no reader (a reader joining
-  // makes the keeper write its world again, which must not race with the removal).
-  std::optional<ct::Reader<msg::Obstacle>> echoes;
-  std::optional<ct::Reader<msg::Health>> healths;
-  if (verb == "add" || verb == "move") {
-    echoes.emplace(participant);
-    healths.emplace(participant);
-  }
   msg::Obstacle m;
   m.name(args.require("name"));
   const std::string shape = args.get("shape").value_or("sphere");
@@ -136,6 +127,19 @@ int pubObstacle(const std::string& verb, const Args& args) {
   m.frame(args.get("frame").value_or("world"));
   if (args.get("activation")) m.activation_distance(args.number("activation"));
   const double timeout = args.get("timeout") ? args.number("timeout") : 10.0;
+  // The keeper's own checks, here: a bad obstacle is refused before anything is sent (the
+  // obstacle topic has no reply to carry a refusal back), and before DDS starts.
+  if (verb == "add") ct::fromMessage(m);
+  ct::Participant participant(deployment.dds, domainOption(args), "clearance_pub");
+  ct::Writer<msg::Obstacle> writer(participant);
+  // Add and move read the echo of the world keeper; remove creates no reader (a reader joining
+  // makes the keeper write its world again, which must not race with the removal).
+  std::optional<ct::Reader<msg::Obstacle>> echoes;
+  std::optional<ct::Reader<msg::Health>> healths;
+  if (verb == "add" || verb == "move") {
+    echoes.emplace(participant);
+    healths.emplace(participant);
+  }
   bool ok = false;
   if (verb == "add" || verb == "move") {
     ok = deliver(writer, m, timeout, "proximity or the sequencer", 1) &&

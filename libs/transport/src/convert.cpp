@@ -332,6 +332,9 @@ config::ObstacleConfig fromMessage(const msg::Obstacle& in) {
     m << origin << ": pose: quaternion (qx qy qz qw) of norm " << qn << ", expected 1 within 1e-6";
     throw config::ConfigError(m.str());
   }
+  // 0 (the message's default) keeps the deployment's default; a negative one was taken for it.
+  if (in.activation_distance() < 0)
+    throw config::ConfigError(origin + ": activation_distance: expected >= 0 (m; 0: the default)");
   if (in.activation_distance() > 0) o.activation_distance = in.activation_distance();
   return o;
 }

@@ -653,6 +653,18 @@ TEST_F(CliBadInput, LinkWithTwoParents) {
                   {path, "'c'", "a_to_c", "b_to_c"});
 }
 
+// `pub obstacle add` checks the obstacle as the world keeper would, before DDS starts: the
+// obstacle topic has no reply that could carry a refusal back.
+TEST_F(CliBadInput, PubObstacleRefusesABadObstacleBeforeSending) {
+  const std::string config = shellQuote(testing::sourceDir() + "/config/deployments/humanoid.yaml");
+  const std::string add = "pub obstacle add --config " + config + " --name b --timeout 1 ";
+  expectRefused(add + "--radius -1", {"obstacle 'b'", "radius: expected > 0"});
+  expectRefused(add + "--position 0,0,1", {"radius: expected > 0"});  // no radius
+  expectRefused(add + "--shape box --size 1,0,1", {"half_extents: expected three values > 0"});
+  expectRefused(add + "--shape capsule --radius 0.1 --length -1", {"length >= 0"});
+  expectRefused(add + "--radius 0.1 --activation -0.1", {"activation_distance: expected >= 0"});
+}
+
 class CliBadConfiguration : public CliBadInput {
  protected:
   void SetUp() override {
