@@ -423,6 +423,7 @@ void Controller::rampDown() noexcept {
       std::max(stop_ramp_, ramp_from_.lpNorm<Eigen::Infinity>() / settings_.max_acceleration);
   const double factor = std::max(0.0, 1.0 - elapsed / duration);
   command_ = factor * ramp_from_;
+  report_.motion_share = 0.0;
   if (factor == 0.0) safety_ = SafetyState::Holding;
 }
 
@@ -438,10 +439,12 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
       last_fault_ = fault;
       blending_ = false;
     }
-    if (safety_ == SafetyState::Stopping)
+    if (safety_ == SafetyState::Stopping) {
       rampDown();
-    else
+    } else {
       command_.setZero();
+      report_.motion_share = 0.0;
+    }
     report_.fault = fault;
     report_.safety = safety_;
     previous_ = command_;
@@ -595,6 +598,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     report_.saturated = true;
     report_.scale = scale;
   }
+  report_.motion_share = scale;
   if (!command_.allFinite()) {
     // Never send a NaN: stop from the last good command.
     safety_ = SafetyState::Stopping;

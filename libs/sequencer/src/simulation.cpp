@@ -414,7 +414,7 @@ void Run::record(double t, const control::ProximityInput& fresh) {
     if (!foot) continue;
     const double err = (foot->position() - foot->targetPosition()).norm();
     const WalkPattern* walk = editor_->walk();
-    const bool swing = walk && walk->swinging(t) == (std::string(name) == "right_foot" ? 0 : 1);
+    const bool swing = walk && walk->swinging() == (std::string(name) == "right_foot" ? 0 : 1);
     if (swing)
       result_.swing_foot_error = std::max(result_.swing_foot_error, err);
     else if (t > 0)

@@ -18,7 +18,7 @@ double minJerkRate(double s) {
 WalkPattern::WalkPattern(const WalkSpec& spec, double start_time, control::FrameTask& left,
                          control::FrameTask& right, control::CenterOfMassTask& com)
     : spec_(spec),
-      start_(start_time),
+      last_t_(start_time),
       left_(left),
       right_(right),
       com_(com),
@@ -28,15 +28,18 @@ WalkPattern::WalkPattern(const WalkSpec& spec, double start_time, control::Frame
       left_R_(left.targetRotation()),
       right_R_(right.targetRotation()) {}
 
-int WalkPattern::swinging(double t) const {
-  if (t < start_ || finished(t)) return -1;
-  const int step = static_cast<int>((t - start_) / spec_.duration);
+int WalkPattern::swinging() const {
+  if (finished()) return -1;
+  const int step = static_cast<int>(elapsed_ / spec_.duration);
   return step % 2 == 0 ? 0 : 1;
 }
 
-void WalkPattern::update(double t) noexcept {
+void WalkPattern::update(double t, double rate) noexcept {
   const double T = spec_.duration, L = spec_.length;
-  const double elapsed = std::min(std::max(t - start_, 0.0), spec_.steps * T);
+  const double share = std::isfinite(rate) ? std::min(std::max(rate, 0.0), 1.0) : 1.0;
+  elapsed_ = std::min(elapsed_ + share * std::max(t - last_t_, 0.0), spec_.steps * T);
+  last_t_ = std::max(last_t_, t);
+  const double elapsed = elapsed_;
   const int step = std::min(static_cast<int>(elapsed / T), spec_.steps - 1);
   const double s = std::min(std::max((elapsed - step * T) / T, 0.0), 1.0);
   // Step i moves the swing foot (right on even steps) to (i + 1)·L ahead of where it started.

@@ -533,6 +533,41 @@ TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
   }
 }
 
+// A fault mid-walk: the robot ramps to rest and holds for 0.4 s, and the walk's pattern waits
+// for it (its clock runs at the share of the stack's motion the controller sends). On the
+// scenario's clock the pattern ran on while the robot stood, and on resumption the feet chased
+// targets 14 cm ahead (the support foot's among them).
+TEST(SimCli, AFaultMidWalkPausesTheWalkAndTheSupportFootHolds) {
+  const std::string dir = testing::makeTempDir("sim-walk-fault");
+  std::ifstream in(scenario("walk"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string walk_step = "      - walk: {steps: 4, length: 0.175, duration: 0.8}\n";
+  ASSERT_NE(yaml.find(walk_step), std::string::npos);
+  yaml.replace(yaml.find(walk_step), walk_step.size(),
+               walk_step +
+                   "  - name: fault\n    when: {time: 2.7}\n    do:\n"
+                   "      - fault: {input: proximity, kind: stale, for: 0.4}\n");
+  yaml.replace(yaml.find("duration: 5.5"), 13, "duration: 6.5");
+  const std::string file = writeFile(dir, "walk_fault.yaml", yaml);
+  for (const std::string robot : {"humanoid", "jvrc1"}) {
+    if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;
+    const Sim s = runSim("--config " + deployment(robot) + " --scenario " + file);
+    ASSERT_EQ(s.exit_code, 0) << s.output;
+    bool held = false;
+    for (const auto& e : s.summary["safety"])
+      held = held || e["what"].get<std::string>().find("holding") != std::string::npos;
+    EXPECT_TRUE(held) << s.summary["safety"].dump();
+    EXPECT_LE(s.summary["support_foot_error"].get<double>(), 1e-3) << robot;
+    EXPECT_GE(s.summary["base_advance"].get<double>(), 0.5) << robot;  // all four steps
+    EXPECT_EQ(s.summary["collisions"].get<int>(), 0) << robot;
+    std::cout << "[ walk with a fault / " << robot << " ] support foot "
+              << s.summary["support_foot_error"] << " m, base advance " << s.summary["base_advance"]
+              << " m\n";
+  }
+}
+
 /// `clearance sim` on the humanoid deployment with `args` must exit 2 with a message holding
 /// every one of `expected`.
 void expectRefused(const std::string& args, const std::vector<std::string>& expected,

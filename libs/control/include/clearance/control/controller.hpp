@@ -109,6 +109,11 @@ struct StepReport {
   bool acceleration_bound = false;  ///< hqp: an acceleration bound held q̇'s step this cycle
   int clamped_joints = 0;           ///< projection, joint_clamping: joints fixed this cycle
   double scale = 1.0;
+  /// The share of the stack's motion that this step's command carries: `scale` while running, 0
+  /// while it ramps to rest or holds (the ramp extrapolates the last command in joint space, off
+  /// any task's path). What a time-indexed reference (the scripted walk) advances by, so that
+  /// it waits for the robot.
+  double motion_share = 1.0;
   Fault fault = Fault::None;
   SafetyState safety = SafetyState::Running;
   double solver_time_us = 0.0;

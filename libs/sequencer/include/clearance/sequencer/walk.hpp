@@ -3,6 +3,12 @@
 // the swing foot on a minimum-jerk path with a sin² lift, the centre of mass glides forward and
 // sways toward the support foot. Every target comes with its velocity, the feed-forward ṙ of the
 // feet and CoM tasks, so their references stay continuous (eq. 7 with ė* = ṙ − λe).
+//
+// The pattern runs on its own clock. When the controller scales q̇ uniformly to the joint
+// velocity limits, every task moves at that fraction of the speed it asked, so the pattern's
+// clock advances at that fraction of the scenario's too: a pattern on the scenario's clock ran
+// ahead of the slowed feet, and JVRC-1's swing foot lagged 7 mm behind it in `grasp_walk`
+// (carried into the support foot at touch-down).
 
 #include <Eigen/Core>
 
@@ -15,12 +21,14 @@ class WalkPattern {
  public:
   WalkPattern(const WalkSpec& spec, double start_time, control::FrameTask& left,
               control::FrameTask& right, control::CenterOfMassTask& com);
-  /// Sets the three tasks' targets at time t. Allocates nothing.
-  void update(double t) noexcept;
-  bool finished(double t) const { return t >= start_ + spec_.steps * spec_.duration; }
-  double endTime() const { return start_ + spec_.steps * spec_.duration; }
+  /// Advances the pattern's clock to scenario time t, at `rate` of the scenario's since the last
+  /// update (the share of its q̇ that the controller sent in the last step: its uniform
+  /// velocity scaling, 1 when none), and sets the three tasks' targets. Allocates nothing.
+  void update(double t, double rate = 1.0) noexcept;
+  /// Whether the pattern's last step is done (on the pattern's clock).
+  bool finished() const { return elapsed_ >= spec_.steps * spec_.duration; }
   /// The foot that swings in the current step: 0 right, 1 left, -1 none.
-  int swinging(double t) const;
+  int swinging() const;
   /// The names of the tasks it drives.
   const std::string& leftTask() const { return spec_.left_foot; }
   const std::string& rightTask() const { return spec_.right_foot; }
@@ -28,7 +36,8 @@ class WalkPattern {
 
  private:
   WalkSpec spec_;
-  double start_;
+  double last_t_;          ///< scenario time of the last update (s)
+  double elapsed_ = 0.0;   ///< the pattern's clock: time walked since the start (s)
   control::FrameTask& left_;
   control::FrameTask& right_;
   control::CenterOfMassTask& com_;
