@@ -98,8 +98,8 @@ std::string StackEditor::apply(const Action& a, double t, const Eigen::VectorXd&
 
 void StackEditor::update(double t) noexcept {
   // The share of its stack's motion that the controller sent in its last step: its uniform
-  // velocity scaling, the stop ramp's fraction of it, none while it holds (a fault): the pattern
-  // waits for the robot rather than running on and resuming ahead of it.
+  // velocity scaling, none while it ramps to rest or holds (a fault). The pattern waits for the
+  // robot rather than running on and resuming ahead of it.
   if (walk_) walk_->update(t, controller_.report().motion_share);
 }
 

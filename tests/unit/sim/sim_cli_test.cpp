@@ -539,10 +539,7 @@ TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
 // targets 14 cm ahead (the support foot's among them).
 TEST(SimCli, AFaultMidWalkPausesTheWalkAndTheSupportFootHolds) {
   const std::string dir = testing::makeTempDir("sim-walk-fault");
-  std::ifstream in(scenario("walk"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
+  std::string yaml = testing::readTextFile(scenario("walk"));
   const std::string walk_step = "      - walk: {steps: 4, length: 0.175, duration: 0.8}\n";
   ASSERT_NE(yaml.find(walk_step), std::string::npos);
   yaml.replace(yaml.find(walk_step), walk_step.size(),

@@ -20,9 +20,9 @@ class YamlReader {
   /// Throws ConfigError "FILE:LINE: KEY: WHAT".
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
                          const std::string& what) const;
-  /// Refuses a key of `map` not in `allowed`, listing the allowed ones.
   /// Fails when a key appears twice in `map` (yaml-cpp keeps both; a lookup finds the first).
   void distinctKeys(const YAML::Node& map, const std::string& section) const;
+  /// Refuses a key of `map` not in `allowed`, listing the allowed ones, and a key twice.
   void onlyKeys(const YAML::Node& map, const std::string& section,
                 const std::set<std::string>& allowed) const;
   /// Fails when `map` has no `key`.

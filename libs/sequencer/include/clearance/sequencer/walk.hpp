@@ -4,11 +4,12 @@
 // sways toward the support foot. Every target comes with its velocity, the feed-forward ṙ of the
 // feet and CoM tasks, so their references stay continuous (eq. 7 with ė* = ṙ − λe).
 //
-// The pattern runs on its own clock. When the controller scales q̇ uniformly to the joint
-// velocity limits, every task moves at that fraction of the speed it asked, so the pattern's
-// clock advances at that fraction of the scenario's too: a pattern on the scenario's clock ran
-// ahead of the slowed feet, and JVRC-1's swing foot lagged 7 mm behind it in `grasp_walk`
-// (carried into the support foot at touch-down).
+// The pattern runs on its own clock, which advances at the share of the stack's motion that the
+// controller sends (StepReport::motion_share). When it scales q̇ uniformly to the joint velocity
+// limits, every task moves at that fraction of the speed it asked, and so does the pattern; when
+// it ramps to rest and holds after a fault, the pattern waits. On the scenario's clock the
+// pattern ran on without the robot: after a 0.4 s hold mid-walk the feet chased targets 14 cm
+// ahead, the support foot among them.
 
 #include <Eigen/Core>
 
@@ -21,9 +22,9 @@ class WalkPattern {
  public:
   WalkPattern(const WalkSpec& spec, double start_time, control::FrameTask& left,
               control::FrameTask& right, control::CenterOfMassTask& com);
-  /// Advances the pattern's clock to scenario time t, at `rate` of the scenario's since the last
-  /// update (the share of its q̇ that the controller sent in the last step: its uniform
-  /// velocity scaling, 1 when none), and sets the three tasks' targets. Allocates nothing.
+  /// Advances the pattern's clock to scenario time t, at `rate` (in [0, 1]) of the scenario's
+  /// since the last update (the controller's last StepReport::motion_share), and sets the three
+  /// tasks' targets. Allocates nothing.
   void update(double t, double rate = 1.0) noexcept;
   /// Whether the pattern's last step is done (on the pattern's clock).
   bool finished() const { return elapsed_ >= spec_.steps * spec_.duration; }
@@ -36,8 +37,8 @@ class WalkPattern {
 
  private:
   WalkSpec spec_;
-  double last_t_;          ///< scenario time of the last update (s)
-  double elapsed_ = 0.0;   ///< the pattern's clock: time walked since the start (s)
+  double last_t_;         ///< scenario time of the last update (s)
+  double elapsed_ = 0.0;  ///< the pattern's clock: time walked since the start (s)
   control::FrameTask& left_;
   control::FrameTask& right_;
   control::CenterOfMassTask& com_;
