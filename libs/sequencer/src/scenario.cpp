@@ -27,6 +27,16 @@ const std::map<std::string, std::set<std::string>> kTaskFields = {
     {"collision", {"form", "rows", "pairs", "weights"}},
     {"distance", {"pair", "target"}}};
 
+}  // namespace
+
+bool taskTypeReads(const std::string& type, const std::string& field) {
+  if (field == "name" || field == "type" || field == "level" || field == "gain") return true;
+  const auto fields = kTaskFields.find(type);
+  return fields != kTaskFields.end() && fields->second.count(field) > 0;
+}
+
+namespace {
+
 class ScenarioReader {
  public:
   ScenarioReader(const YamlReader& in, const System& system) : in_(in), sys_(system) {}
@@ -142,8 +152,7 @@ class ScenarioReader {
     }
     for (const auto& field : node) {
       const std::string f = field.first.as<std::string>();
-      if (f == "name" || f == "type" || f == "level" || f == "gain" || fields->second.count(f))
-        continue;
+      if (taskTypeReads(t.type, f)) continue;
       std::string list = "name, type, level, gain";
       for (const auto& k : fields->second)
         list += ", " + k;

@@ -481,14 +481,13 @@ void toMessage(const sequencer::Action& a, const sequencer::System& system, msg:
         axes = com;
       }
       // Only the fields the task's type reads: the receiving parser refuses the others.
-      const bool framed = t.type == "frame" || t.type == "position" || t.type == "orientation";
-      if (framed || t.type == "com") s.axes(axes);
+      if (sequencer::taskTypeReads(t.type, "axes")) s.axes(axes);
       targetMessage(t.target, system, s.target());
       setVec3(s.axis(), t.axis);
       for (const int v : t.joints)
         for (const model::Joint& j : system.model().joints)
           if (j.v_index == v) s.joints().push_back(j.name);
-      if (t.type == "collision") {
+      if (sequencer::taskTypeReads(t.type, "form")) {  // with rows and pairs
         s.form(t.form == control::CollisionTask::Form::Scalar ? "scalar" : "multi");
         s.rows(t.rows.value_or(0));
         s.pairs(t.pairs);

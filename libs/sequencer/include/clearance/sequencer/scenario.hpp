@@ -142,6 +142,11 @@ struct Scenario {
   std::vector<PairRef> watch;  ///< pairs plotted and reported
 };
 
+/// Whether a task of `type` reads `field` of its spec (name, type, level and gain: every type).
+/// The schema's one table: the parser refuses the fields a type does not read, and encoders
+/// write only those it does.
+bool taskTypeReads(const std::string& type, const std::string& field);
+
 /// Loads and checks a scenario against a deployment. Throws config::ConfigError
 /// "FILE:LINE: KEY: what was expected" for an unknown task type, role, link, pair or field.
 Scenario loadScenario(const std::string& path, const System& system);
