@@ -12,6 +12,8 @@
 #      under every figure above.
 # Each run's record (summary.json, timeseries.csv, logs/) stays in out/measure/<rate>/.
 #   deploy/measure_latency.sh [SECONDS] [--domain N]
+# MEASURE_RATES="200" measures one rate; MEASURE_DEPLOYMENT=FILE (in config/deployments/) another
+# deployment than humanoid.yaml.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${BUILD_DIR:-$root/build}/bin
@@ -40,10 +42,10 @@ cleanup() {
 }
 trap cleanup EXIT
 
-for rate in 200 1000; do
+for rate in ${MEASURE_RATES:-200 1000}; do
   # A copy beside the original, so that its relative paths still resolve; removed at the end.
   copy=$deployments/.measure-$rate.yaml
-  sed "s/^  rate_hz: .*/  rate_hz: $rate/" "$deployments/humanoid.yaml" > "$copy"
+  sed "s/^  rate_hz: .*/  rate_hz: $rate/" "$deployments/${MEASURE_DEPLOYMENT:-humanoid.yaml}" > "$copy"
   out=$root/out/measure/$rate  # summary.json, timeseries.csv, the services' logs
   rm -rf "$out"
   mkdir -p "$out"
