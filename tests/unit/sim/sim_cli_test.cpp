@@ -374,6 +374,7 @@ TEST(SimCli, ProjectionRunsThatMeetTheStepBoundKeepIt) {
                                                       {"jvrc1", "distance_head_gripper"},
                                                       {"jvrc1", "two_contacts"},
                                                       {"jvrc1", "walk"},
+                                                      {"jvrc1", "arm_leg"},
                                                       {"jvrc1", "fault_resume"},
                                                       {"jvrc1", "stuck"}};
   for (const auto& [robot, name] : runs) {
