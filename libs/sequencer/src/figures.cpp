@@ -16,6 +16,37 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
+/// An axis whose ticks are round numbers: a 1-2-5 step (decades of at least 1 on a log axis)
+/// giving about `target` intervals, and the range widened to the ticks around [lo, hi].
+struct Axis {
+  double lo = 0, hi = 1, step = 1;
+  int decimals = 0;  ///< of the tick labels: enough for the step
+
+  Axis(double data_lo, double data_hi, int target, bool whole_steps) {
+    if (!(std::isfinite(data_lo) && std::isfinite(data_hi) && data_hi > data_lo)) {
+      data_lo = 0.0;  // no finite data to span: a unit axis
+      data_hi = 1.0;
+    }
+    const double raw = (data_hi - data_lo) / target;
+    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+    const double f = raw / magnitude;
+    step = (f <= 1.5 ? 1.0 : f <= 3.0 ? 2.0 : f <= 7.0 ? 5.0 : 10.0) * magnitude;
+    if (whole_steps) step = std::max(1.0, std::round(step));
+    // The small slack keeps a bound that is already a tick (t = 0, a duration) from moving out.
+    lo = std::floor(data_lo / step + 1e-9) * step;
+    hi = std::ceil(data_hi / step - 1e-9) * step;
+    decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  }
+  int intervals() const { return static_cast<int>(std::lround((hi - lo) / step)); }
+  std::string label(int k, const char* prefix = "") const {
+    std::ostringstream out;
+    const double v = lo + k * step;
+    out << prefix << std::fixed << std::setprecision(decimals)
+        << (std::abs(v) < 0.5 * step ? 0.0 : v);
+    return out.str();
+  }
+};
+
 }  // namespace
 
 std::string svgPlot(const std::string& title, const std::string& x_label,
@@ -36,9 +67,11 @@ std::string svgPlot(const std::string& title, const std::string& x_label,
     y0 -= 1;
     y1 += 1;
   }
-  const double pad = 0.05 * (y1 - y0);
-  y0 -= pad;
-  y1 += pad;
+  const Axis x_axis(x0, x1, 6, false), y_axis(y0, y1, 5, log_y);
+  x0 = x_axis.lo;
+  x1 = x_axis.hi;
+  y0 = y_axis.lo;
+  y1 = y_axis.hi;
   const auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (W - left - right); };
   const auto py = [&](double y) {
     return H - bottom - (Y(y) - y0) / (y1 - y0) * (H - top - bottom);
@@ -52,13 +85,14 @@ std::string svgPlot(const std::string& title, const std::string& x_label,
     << "</text>\n";
   s << "<rect x='" << left << "' y='" << top << "' width='" << W - left - right << "' height='"
     << H - top - bottom << "' fill='none' stroke='black'/>\n";
-  for (int k = 0; k <= 4; ++k) {
-    const double xv = x0 + k * (x1 - x0) / 4, yv = y0 + k * (y1 - y0) / 4;
-    s << "<text x='" << px(xv) << "' y='" << H - bottom + 16 << "' text-anchor='middle'>" << xv
-      << "</text>\n";
-    const double ypix = H - bottom - k * (H - top - bottom) / 4;
+  for (int k = 0; k <= x_axis.intervals(); ++k)
+    s << "<text x='" << px(x0 + k * x_axis.step) << "' y='" << H - bottom + 16
+      << "' text-anchor='middle'>" << x_axis.label(k) << "</text>\n";
+  const int y_intervals = y_axis.intervals();
+  for (int k = 0; k <= y_intervals; ++k) {
+    const double ypix = H - bottom - k * (H - top - bottom) / y_intervals;
     s << "<text x='" << left - 6 << "' y='" << ypix + 4 << "' text-anchor='end'>"
-      << (log_y ? "1e" : "") << yv << "</text>\n";
+      << y_axis.label(k, log_y ? "1e" : "") << "</text>\n";
     s << "<line x1='" << left << "' x2='" << W - right << "' y1='" << ypix << "' y2='" << ypix
       << "' stroke='#ddd'/>\n";
   }
@@ -187,7 +221,7 @@ void writeFigures(const std::string& dir, const std::string& scenario, const Fig
     errors.push_back({name, t, v});
   }
   std::ofstream(dir + "/errors.svg")
-      << svgPlot(scenario + ": task errors", "t (s)", "log10 |e|", errors, true);
+      << svgPlot(scenario + ": task errors", "t (s)", "|e| (log scale)", errors, true);
   const std::vector<std::vector<double>>& gradient = s.gradient;
   if (!gradient.empty() && !s.watch_names.empty()) {
     std::ofstream g(dir + "/gradients.csv");

@@ -6,3 +6,6 @@ add_dependencies(clearance_sim_cli_test clearance)
 clearance_add_gtest(clearance_stress_test SOURCES stress_test.cpp
   LIBS clearance_sequencer nlohmann_json::nlohmann_json)
 add_dependencies(clearance_stress_test clearance)
+
+# The figures' axes (sequencer::svgPlot).
+clearance_add_gtest(clearance_figures_test SOURCES figures_test.cpp LIBS clearance_sequencer)
