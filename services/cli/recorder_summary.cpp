@@ -206,6 +206,7 @@ bool Recorder::Impl::same(const sequencer::PairRef& ref, const PairRecord& rec) 
 /// distances.svg, errors.svg, gradients.csv/.svg, as sim draws them (sequencer::writeFigures).
 void Recorder::Impl::writeFigures() const {
   sequencer::FigureSeries f;
+  f.velocity_names = system.model().velocityNames();
   for (const auto& w : scenario.watch)
     f.watch_names.push_back(w.label);
   f.watch_distance.resize(scenario.watch.size());

@@ -133,6 +133,22 @@ void Model::finalize() {
   support_offset[links.size()] = static_cast<int>(support_table.size());
 }
 
+std::vector<std::string> Model::velocityNames() const {
+  std::vector<std::string> names(static_cast<std::size_t>(nv));
+  static const char* const kAxes[] = {" x", " y", " z", " rx", " ry", " rz"};
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const Joint& j = joints[i];
+    if (j.v_index < 0) continue;
+    // The floating base is the root joint of a floating-base model; a floating joint elsewhere
+    // keeps its own name.
+    const std::string prefix = floating_base && i == 0 ? "base" : j.name;
+    for (int k = 0; k < j.nv(); ++k)
+      names[static_cast<std::size_t>(j.v_index + k)] =
+          j.type == JointType::Floating ? prefix + kAxes[k] : j.name;
+  }
+  return names;
+}
+
 Data::Data(const Model& model)
     : link_rotation(model.links.size(), Eigen::Matrix3d::Identity()),
       link_position(model.links.size(), Eigen::Vector3d::Zero()),

@@ -138,6 +138,7 @@ void Series::add(double t, const control::Controller& controller,
     v.resize(n, kNaN);
     v.push_back(controller.task(i).errorNorm());
   }
+  if (figures_.velocity_names.empty()) figures_.velocity_names = system.model().velocityNames();
   if (figures_.watch_names.empty())
     for (const PairRef& p : watch) {
       figures_.watch_names.push_back(p.label);
@@ -251,7 +252,10 @@ void writeFigures(const std::string& dir, const std::string& scenario, const Fig
               [&](std::size_t a, std::size_t b) { return peak[a] > peak[b]; });
     std::vector<Curve> curves;
     for (std::size_t k = 0; k < std::min<std::size_t>(8, nv); ++k) {
-      Curve c{"v" + std::to_string(order[k]), t, {}};
+      Curve c{order[k] < s.velocity_names.size() ? s.velocity_names[order[k]]
+                                                 : "v" + std::to_string(order[k]),
+              t,
+              {}};
       for (std::size_t i = 0; i < n; ++i)
         c.y.push_back(i < gradient.size() && order[k] < gradient[i].size() ? gradient[i][order[k]]
                                                                            : kNaN);

@@ -199,6 +199,22 @@ TEST(UrdfLoader, FloatingBaseConfigurationLayout) {
   EXPECT_DOUBLE_EQ(q[6], 1.0);  // qw
 }
 
+TEST(UrdfLoader, VelocitySlotsAreNamedByTheirJoint) {
+  // Fixed base: one slot per moving joint, none for the mimic, six for the floating flyer.
+  const auto fixed = load(mixedRobot()).model;
+  EXPECT_EQ(fixed.velocityNames(),
+            (std::vector<std::string>{"z_joint", "slide", "a_joint", "wheel_joint", "flyer_joint x",
+                                      "flyer_joint y", "flyer_joint z", "flyer_joint rx",
+                                      "flyer_joint ry", "flyer_joint rz"}));
+  // Floating base: the base's six slots first.
+  const auto floating = load(mixedRobot(), true).model;
+  const auto names = floating.velocityNames();
+  ASSERT_EQ(static_cast<int>(names.size()), floating.nv);
+  EXPECT_EQ(names[0], "base x");
+  EXPECT_EQ(names[5], "base rz");
+  EXPECT_EQ(names[6], "z_joint");
+}
+
 TEST(UrdfLoader, IntegrationMovesTheBaseOnSe3) {
   const auto desc = load(mixedRobot(), true);
   const auto& m = desc.model;

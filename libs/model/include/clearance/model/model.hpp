@@ -113,6 +113,11 @@ class Model {
   /// is outside them) and the base at the origin with identity orientation.
   Eigen::VectorXd neutralConfiguration() const;
 
+  /// The name of each velocity slot (nv of them): the joint's name; the six of a floating joint
+  /// its name (the floating base's: "base") followed by " x", " y", " z" (m/s) and " rx", " ry",
+  /// " rz" (rad/s).
+  std::vector<std::string> velocityNames() const;
+
   /// Fills the derived fields (supports, nq, nv, total mass) and checks the invariants above.
   /// Called by the loader; throws ModelError when an invariant does not hold.
   void finalize();

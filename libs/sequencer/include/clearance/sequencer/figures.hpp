@@ -33,6 +33,9 @@ struct FigureSeries {
   std::vector<std::string> watch_names;
   std::vector<std::vector<double>> watch_distance;  ///< by watched pair, then by step
   std::vector<std::vector<double>> gradient;  ///< by step: the first watched pair's ∂δ/∂q (m/rad)
+  /// The velocity slots' names (model::Model::velocityNames), for the gradient's legend; empty:
+  /// "v<slot>".
+  std::vector<std::string> velocity_names;
   std::map<std::string, std::vector<double>> task_error;  ///< by task, then by step (NaN: absent)
 };
 
