@@ -207,8 +207,13 @@ bool Recorder::Impl::same(const sequencer::PairRef& ref, const PairRecord& rec) 
 void Recorder::Impl::writeFigures() const {
   sequencer::FigureSeries f;
   f.velocity_names = system.model().velocityNames();
-  for (const auto& w : scenario.watch)
+  for (const auto& w : scenario.watch) {
     f.watch_names.push_back(w.label);
+    double activation = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& [key, rec] : pair_records)
+      if (same(w, rec)) activation = rec.stats.activation;
+    f.watch_activation.push_back(activation);
+  }
   f.watch_distance.resize(scenario.watch.size());
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   for (const auto& [seq, row] : rows) {

@@ -51,7 +51,14 @@ struct Axis {
 
 std::string svgPlot(const std::string& title, const std::string& x_label,
                     const std::string& y_label, const std::vector<Curve>& curves, bool log_y) {
-  const double W = 720, H = 400, left = 70, right = 170, top = 36, bottom = 50;
+  // The legend's column is as wide as its longest name (about 7 px a character at 12 px), so
+  // that pair names are not cut; the plot itself stays 480 px wide.
+  std::size_t longest = 0;
+  for (const Curve& c : curves)
+    longest = std::max(longest, c.name.size());
+  const double H = 400, left = 70, top = 36, bottom = 50;
+  const double right = std::max(170.0, 16.0 + 7.0 * static_cast<double>(longest));
+  const double W = left + 480.0 + right;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   const auto Y = [&](double y) { return log_y ? std::log10(std::max(std::abs(y), 1e-12)) : y; };
   for (const Curve& c : curves)
@@ -102,8 +109,11 @@ std::string svgPlot(const std::string& title, const std::string& x_label,
     << "' text-anchor='middle' transform='rotate(-90 16 " << (top + H - bottom) / 2 << ")'>"
     << y_label << "</text>\n";
   for (std::size_t c = 0; c < curves.size(); ++c) {
-    const char* color = kColors[c % 10];
-    s << "<path fill='none' stroke='" << color << "' stroke-width='1.5' d='";
+    const char* color = kColors[static_cast<std::size_t>(
+                                    curves[c].color >= 0 ? curves[c].color : static_cast<int>(c)) %
+                                10];
+    s << "<path fill='none' stroke='" << color << "' stroke-width='1.5'"
+      << (curves[c].dashed ? " stroke-dasharray='6 4'" : "") << " d='";
     bool pen = false;
     // At most ~800 points per curve: enough for a 480-pixel-wide plot, and files stay small.
     const std::size_t stride = std::max<std::size_t>(1, curves[c].x.size() / 800);
@@ -143,6 +153,7 @@ void Series::add(double t, const control::Controller& controller,
     for (const PairRef& p : watch) {
       figures_.watch_names.push_back(p.label);
       figures_.watch_distance.emplace_back();
+      figures_.watch_activation.push_back(kNaN);
     }
   for (std::size_t w = 0; w < watch.size(); ++w) {
     double d = kNaN;
@@ -153,6 +164,7 @@ void Series::add(double t, const control::Controller& controller,
           data.self_pairs[static_cast<std::size_t>(system.selfPair(p.body_a, p.body_b))];
       d = r.distance;
       g = &r.gradient;
+      figures_.watch_activation[w] = r.activation_distance;
     } else {
       const int slot = system.setup.obstacles->find(p.obstacle);
       for (int i = 0; i < data.obstacle_pair_count; ++i) {
@@ -160,6 +172,7 @@ void Series::add(double t, const control::Controller& controller,
         if (r.obstacle == slot && r.body_a == p.body_a) {
           d = r.distance;
           g = &r.gradient;
+          figures_.watch_activation[w] = r.activation_distance;
         }
       }
     }
@@ -212,6 +225,14 @@ void writeFigures(const std::string& dir, const std::string& scenario, const Fig
   distances.push_back({"min over pairs", t, s.min_distance});
   for (std::size_t w = 0; w < s.watch_names.size(); ++w)
     distances.push_back({s.watch_names[w], t, s.watch_distance[w]});
+  // Each watched pair's activation distance, dashed in its colour: where it is held (eq. 14).
+  for (std::size_t w = 0; w < s.watch_activation.size() && w < s.watch_names.size(); ++w)
+    if (std::isfinite(s.watch_activation[w]) && !t.empty())
+      distances.push_back({"α " + s.watch_names[w],
+                           {t.front(), t.back()},
+                           {s.watch_activation[w], s.watch_activation[w]},
+                           true,
+                           static_cast<int>(w + 1)});
   std::ofstream(dir + "/distances.svg")
       << svgPlot(scenario + ": distances", "t (s)", "distance (m)", distances);
   std::vector<Curve> errors;

@@ -85,6 +85,13 @@ TEST(SimCli, DistanceHeadGripperOnTheHumanoidDecaysExponentiallyWithoutCollision
   for (const char* f :
        {"summary.json", "timeseries.csv", "distances.svg", "gradients.svg", "errors.svg"})
     EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << f;
+  // The figures name what they plot: the watched pair's activation, dashed, and the gradient's
+  // components by joint.
+  const std::string distances = testing::readTextFile(out + "/distances.svg");
+  EXPECT_NE(distances.find("stroke-dasharray"), std::string::npos);
+  EXPECT_NE(distances.find(">α head / right_gripper<"), std::string::npos);
+  EXPECT_NE(testing::readTextFile(out + "/gradients.svg").find(">r_elbow_joint<"),
+            std::string::npos);
 }
 
 /// The largest per-step change ‖∇δ_k − ∇δ_{k−1}‖₂ of the watched pair's gradient after `from`

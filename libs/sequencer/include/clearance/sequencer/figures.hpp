@@ -18,6 +18,8 @@ struct SimResult;
 struct Curve {
   std::string name;
   std::vector<double> x, y;
+  bool dashed = false;
+  int color = -1;  ///< index into the palette; -1: the curve's position
 };
 
 /// An SVG line plot of the curves (NaN points break a line). `log_y` plots log10|y|.
@@ -32,6 +34,7 @@ struct FigureSeries {
   std::vector<double> min_distance;  ///< m, over the exact pairs (NaN: no frame)
   std::vector<std::string> watch_names;
   std::vector<std::vector<double>> watch_distance;  ///< by watched pair, then by step
+  std::vector<double> watch_activation;  ///< by watched pair: its activation α (m); NaN: unknown
   std::vector<std::vector<double>> gradient;  ///< by step: the first watched pair's ∂δ/∂q (m/rad)
   /// The velocity slots' names (model::Model::velocityNames), for the gradient's legend; empty:
   /// "v<slot>".
@@ -39,7 +42,8 @@ struct FigureSeries {
   std::map<std::string, std::vector<double>> task_error;  ///< by task, then by step (NaN: absent)
 };
 
-/// DIR/distances.svg, DIR/errors.svg (the tasks in `task_order`) and, when a pair is watched,
+/// DIR/distances.svg (each watched pair with its α dashed), DIR/errors.svg (the tasks in
+/// `task_order`) and, when a pair is watched,
 /// DIR/gradients.csv and DIR/gradients.svg (the 8 components that move most: Fig. 3-4).
 void writeFigures(const std::string& dir, const std::string& scenario, const FigureSeries& s,
                   const std::vector<std::string>& task_order);
