@@ -109,9 +109,9 @@ std::string svgPlot(const std::string& title, const std::string& x_label,
     << "' text-anchor='middle' transform='rotate(-90 16 " << (top + H - bottom) / 2 << ")'>"
     << y_label << "</text>\n";
   for (std::size_t c = 0; c < curves.size(); ++c) {
-    const char* color = kColors[static_cast<std::size_t>(
-                                    curves[c].color >= 0 ? curves[c].color : static_cast<int>(c)) %
-                                10];
+    const std::size_t palette_index =
+        curves[c].color >= 0 ? static_cast<std::size_t>(curves[c].color) : c;
+    const char* color = kColors[palette_index % 10];
     s << "<path fill='none' stroke='" << color << "' stroke-width='1.5'"
       << (curves[c].dashed ? " stroke-dasharray='6 4'" : "") << " d='";
     bool pen = false;
