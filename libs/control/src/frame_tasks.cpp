@@ -220,8 +220,22 @@ void JointLimitTask::update(const TaskContext& c) noexcept {
   // On while some joint is past its threshold; released once all are back inside and the dwell
   // has passed. Until then the row keeps its last direction with a zero regulation: dropping it
   // at the threshold would hand that direction to the levels below in one step.
-  if (!row_.update(0, active_ > 0, active_ == 0, c.time)) return;
-  if (norm > 0.0) direction_ = gradient_ / norm;
+  if (!row_.update(0, active_ > 0, active_ == 0, c.time)) {
+    had_row_ = false;
+    return;
+  }
+  if (norm > 0.0) {
+    // The direction blend near ∇V = 0 (class comment). A kept direction that no longer descends
+    // V (the active set changed sign) gives way to the fresh one.
+    const double beta = std::min(1.0, norm / kDirectionBlendGradient);
+    if (beta >= 1.0 || !had_row_ || direction_.dot(gradient_) <= 0.0) {
+      direction_ = gradient_ / norm;
+    } else {
+      direction_ = (1.0 - beta) * direction_ + (beta / norm) * gradient_;
+      direction_.normalize();
+    }
+  }
+  had_row_ = true;
   jacobian_.row(0) = direction_.transpose();
   const double regulation = -gain_ * norm;
   const double velocity = c.previous_command ? direction_.dot(*c.previous_command) : 0.0;

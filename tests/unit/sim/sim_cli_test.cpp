@@ -148,6 +148,53 @@ TEST(SimCli, HullVolumesShowTheGradientJumpsThatStpBvsSmoothOut) {
       << bad.output;
 }
 
+// The joint-limit row's direction near ∇V = 0 (JointLimitTask::kDirectionBlendGradient). Once the
+// gripper is held at 1 cm from the head, a lower task turns it by 1.1 rad; the CoM level moves
+// the left elbow 2e-4 rad past its threshold beside a joint 1.4e-3 rad past its own. Without the
+// blend the normalised row turned every cycle with the elbow and the posture below rang at
+// period two: the elbow's step grew 1.3x a cycle to 0.24 rad/s. The turn's target, in the head's
+// frame, is 1.3 times the rotation (0.84 rad) to the nearest orientation at which the gripper's
+// box has its faces parallel to the head's.
+TEST(SimCli, AGripperTurnedBesideTheHeadLeavesTheJointLimitRowSteady) {
+  const std::string dir = testing::makeTempDir("sim-tilt");
+  const std::string file = dir + "/tilt.yaml";
+  std::ofstream(file) << R"(name: tilt_beside_the_head
+duration: 26.0
+tasks:
+  - {name: left_foot, type: frame, frame: left_foot, level: 0, gain: 20}
+  - {name: right_foot, type: frame, frame: right_foot, level: 0, gain: 20}
+  - {name: com, type: com, axes: [x, y], level: 0}
+  - {name: collision, type: collision, level: 1}
+  - {name: joint_limits, type: joint_limits, level: 4}
+  - {name: posture, type: posture, level: 5, gain: 1.0}
+steps:
+  - name: approach
+    when: {time: 0.2}
+    do:
+      - push: {name: head_gripper, type: distance, pair: [head, right_gripper], target: 0.01,
+               level: 2, gain: 1.0}
+  - name: tilt
+    when: {error_below: {task: head_gripper, value: 0.0002}}
+    do:
+      - push: {name: tilt, type: orientation, frame: right_gripper, reference_frame: head,
+               level: 3, gain: 0.2, target: {rpy: [3.005037822707, -0.206173323615, 3.101636832088]}}
+success:
+  - {error_below: {task: head_gripper, value: 0.001}}
+  - no_collision
+)";
+  const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + file);
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_LE(s.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
+  EXPECT_EQ(s.summary["limited_steps"].get<int>(), 0);
+  bool turned = false;
+  for (const auto& t : s.summary["tasks"])
+    if (t["name"] == "tilt") {
+      turned = true;
+      EXPECT_LE(t["final_error"].get<double>(), 0.25 * t["initial_error"].get<double>());
+    }
+  EXPECT_TRUE(turned);
+}
+
 TEST(SimCli, PlainTransitionJumpsWhereTheBlendDoesNot) {
   const Sim blended = runSim("--config " + deployment("humanoid"));
   const Sim plain = runSim("--config " + deployment("humanoid") + " --transition plain");

@@ -116,8 +116,18 @@ class GazeTask final : public Task {
 /// JVRC-1, then chatter as the joint left and re-entered). The normalised row is a constraint
 /// row like a collision pair's: it starts from the velocity the joints have along n and brakes at
 /// the rate q̈_max allows (ConstraintRows), and its release is blended like a removal.
+///
+/// Near ∇V = 0, n is a ratio of vanishing excursions, as the scalar collision row's direction is
+/// near V = 0: a joint 2e-4 rad past its threshold beside one 1.4e-3 rad past turned n by 0.1 per
+/// cycle while it moved by 4e-4 rad, and the posture below, projected along a row that turned
+/// every cycle, rang at period two (the humanoid's right gripper turned while held at 1 cm from
+/// the head: the left elbow's step grew 1.3× a cycle to 0.24 rad/s). Below kDirectionBlendGradient
+/// of ‖∇V‖ the row moves toward the fresh direction by ‖∇V‖/kDirectionBlendGradient of the way
+/// per cycle; above it, and at each activation (one joint entering: n = ±e_i, exact), n is the
+/// fresh direction.
 class JointLimitTask final : public Task {
  public:
+  static constexpr double kDirectionBlendGradient = 0.005;  ///< ‖∇V‖ (rad/rad: 0.7° on 2.5 rad)
   JointLimitTask(std::string name, const model::Model& model, double kappa, double margin,
                  double max_acceleration = 20.0);
   const char* type() const override { return "joint_limits"; }
@@ -140,6 +150,7 @@ class JointLimitTask final : public Task {
   Eigen::VectorXd direction_;  ///< n, the last nonzero ∇V/‖∇V‖
   double potential_ = 0.0;     ///< V
   int active_ = 0;
+  bool had_row_ = false;  ///< the row was on in the previous cycle (its direction is current)
 };
 
 /// Self-collision (and obstacle) avoidance, eq. 14-18, as one scalar row (eq. 14-16) or N_c rows
