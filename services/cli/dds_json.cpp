@@ -41,7 +41,7 @@ void target(const json& j, msg::TargetSpec& t) {
     if (v == "reference") return t.kind(msg::TARGET_REFERENCE);
     throw std::invalid_argument("target: '" + v + "'; expected current, reference or an object");
   }
-  only(j, "target", {"position", "rpy", "offset", "obstacle", "frame"});
+  only(j, "target", {"position", "rpy", "turn", "offset", "obstacle", "frame"});
   if (j.contains("frame")) {
     t.kind(msg::TARGET_FRAME);
     t.name(j["frame"].get<std::string>());
@@ -55,12 +55,18 @@ void target(const json& j, msg::TargetSpec& t) {
   } else if (j.contains("obstacle")) {
     t.kind(msg::TARGET_OBSTACLE);
     t.name(j["obstacle"].get<std::string>());
+  } else if (j.contains("rpy") || j.contains("turn")) {
+    t.kind(msg::TARGET_CURRENT);  // the orientation alone: the position stays where it is
   } else {
-    throw std::invalid_argument("target: expected position, offset, obstacle or frame");
+    throw std::invalid_argument("target: expected position, offset, obstacle, frame, rpy or turn");
   }
   if (j.contains("rpy")) {
     t.has_rotation(true);
     vec3(j["rpy"], "target.rpy", t.rpy());
+  }
+  if (j.contains("turn")) {
+    t.has_turn(true);
+    vec3(j["turn"], "target.turn", t.turn());
   }
 }
 

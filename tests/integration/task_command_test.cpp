@@ -90,6 +90,14 @@ TEST_F(TaskCommands, MalformedCommandsAreRefusedWithTheirReasonAndChangeNothing)
        "expected > 0"},
       {"negative gain", R"({"name":"bad_gainneg","type":"posture","level":4,"gain":-1})", 3,
        "expected a number >= 0"},
+      // An orientation alone ({rpy} or {turn}, the current position) crosses the wire: the
+      // controller refuses it on a point. (The rotation of {rpy} alone was once dropped there.)
+      {"a turn on a point target",
+       R"({"name":"bad_turn","type":"com","level":2,"target":{"turn":[0,0,0.5]}})", 3,
+       "a com target is a point: it has no rotation"},
+      {"an rpy alone on a point target",
+       R"({"name":"bad_rpy","type":"com","level":2,"target":{"rpy":[0,0,0.5]}})", 3,
+       "a com target is a point: it has no rotation"},
       // A wrong-length vector: the CLI's message type holds three numbers, it refuses first.
       {"offset of two numbers",
        R"({"name":"bad_offset","type":"position","frame":"right_gripper","offset":[0.1,0.2],"level":2})",
@@ -154,8 +162,8 @@ TEST_F(TaskCommands, MalformedCommandsAreRefusedWithTheirReasonAndChangeNothing)
       ++refused;
       EXPECT_FALSE(r["reason"].get<std::string>().empty()) << r.dump();
     }
-  // 7 malformed pushes that reached the controller and the duplicate.
-  EXPECT_EQ(refused, 8) << last["replies"].dump();
+  // 9 malformed pushes that reached the controller and the duplicate.
+  EXPECT_EQ(refused, 10) << last["replies"].dump();
   std::string dead;
   EXPECT_TRUE(services.allRunning(dead)) << "died: " << dead;
   // The obstacle quaternion case is not here: `clearance pub obstacle` always sends the identity

@@ -94,7 +94,10 @@ class ScenarioReader {
       }
       in_.fail(node, key, "'" + v + "'; expected current, reference or a mapping");
     }
-    in_.onlyKeys(node, key, {"position", "rpy", "offset", "obstacle", "frame"});
+    in_.onlyKeys(node, key, {"position", "rpy", "turn", "offset", "obstacle", "frame"});
+    if (node["rpy"] && node["turn"])
+      in_.fail(node["turn"], key + ".turn",
+               "a target's orientation is rpy (absolute) or turn (relative), not both");
     // One place: an absolute position, or an offset from the current point, a frame or an
     // obstacle. A second one would be ignored.
     if (node["position"] && (node["offset"] || node["frame"] || node["obstacle"]))
@@ -130,6 +133,7 @@ class ScenarioReader {
                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
                        .toRotationMatrix();
     }
+    if (node["turn"]) t.turn = in_.vector3(node["turn"], key + ".turn");
     return t;
   }
 
@@ -196,8 +200,9 @@ class ScenarioReader {
       in_.fail(node, key + ".target", "a gaze task needs a target point, obstacle or frame");
     if (t.type == "posture" && node["target"] && !node["target"].IsScalar())
       in_.fail(node["target"], key + ".target", "a posture's target is current or reference");
-    if ((t.type == "com" || t.type == "gaze") && t.target.rotation)
-      in_.fail(node["target"]["rpy"], key + ".target.rpy",
+    if ((t.type == "com" || t.type == "gaze") && (t.target.rotation || t.target.turn))
+      in_.fail(node["target"][t.target.turn ? "turn" : "rpy"],
+               key + (t.target.turn ? ".target.turn" : ".target.rpy"),
                "a " + t.type + " target is a point: it has no rotation");
     if (node["axis"]) t.axis = in_.vector3(node["axis"], key + ".axis");
     if (!(t.axis.norm() > 0)) in_.fail(node["axis"], key + ".axis", "expected a non-zero vector");

@@ -49,12 +49,15 @@ Eigen::Vector3d targetPoint(const TargetSpec& t, const Eigen::Vector3d& current,
 void applyTarget(control::Task& task, const TargetSpec& target, const TaskBuildContext& c) {
   const bool point =
       target.kind != TargetSpec::Kind::Current && target.kind != TargetSpec::Kind::Reference;
-  if (target.rotation && !dynamic_cast<control::FrameTask*>(&task))
+  if ((target.rotation || target.turn) && !dynamic_cast<control::FrameTask*>(&task))
     throw std::invalid_argument(std::string("a ") + task.type() +
                                 " target is a point: it has no rotation");
   if (auto* f = dynamic_cast<control::FrameTask*>(&task)) {
     const Eigen::Vector3d p = targetPoint(target, f->targetPosition(), c);
-    f->setTarget(p, target.rotation ? *target.rotation : f->targetRotation());
+    Eigen::Matrix3d R = target.rotation ? *target.rotation : f->targetRotation();
+    if (target.turn && target.turn->norm() > 0.0)
+      R = Eigen::AngleAxisd(target.turn->norm(), target.turn->normalized()).toRotationMatrix() * R;
+    f->setTarget(p, R);
   } else if (auto* m = dynamic_cast<control::CenterOfMassTask*>(&task)) {
     m->setTarget(targetPoint(target, m->targetPosition(), c));
   } else if (auto* g = dynamic_cast<control::GazeTask*>(&task)) {
@@ -106,8 +109,9 @@ std::unique_ptr<control::Task> buildTask(const TaskSpec& s, const TaskBuildConte
       R = Rr.transpose() * R;
     }
     task->setTarget(p, R);
-    // A target of rpy alone keeps the current position (Kind::Current) but sets the rotation.
-    if (s.target.kind != TargetSpec::Kind::Current || s.target.rotation)
+    // A target of rpy (or turn) alone keeps the current position (Kind::Current) but sets (or
+    // turns) the rotation.
+    if (s.target.kind != TargetSpec::Kind::Current || s.target.rotation || s.target.turn)
       applyTarget(*task, s.target, c);
     return task;
   }

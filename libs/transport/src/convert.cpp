@@ -40,7 +40,10 @@ std::string bodyName(const sequencer::System& s, int body) {
 YAML::Node targetNode(const msg::TargetSpec& t) {
   switch (t.kind()) {
     case msg::TARGET_CURRENT:
-      return YAML::Node("current");
+      // The current position with an orientation of its own ({rpy} or {turn} alone): a map
+      // without a place, as the scenario writes it.
+      if (!t.has_rotation() && !t.has_turn()) return YAML::Node("current");
+      break;
     case msg::TARGET_REFERENCE:
       return YAML::Node("reference");
     default:
@@ -48,6 +51,8 @@ YAML::Node targetNode(const msg::TargetSpec& t) {
   }
   YAML::Node n(YAML::NodeType::Map);
   switch (t.kind()) {
+    case msg::TARGET_CURRENT:
+      break;
     case msg::TARGET_ABSOLUTE:
       n["position"] = node3(t.position());
       break;
@@ -65,6 +70,7 @@ YAML::Node targetNode(const msg::TargetSpec& t) {
       n["unknown_target_kind"] = static_cast<int>(t.kind());  // refused by the schema
   }
   if (t.has_rotation()) n["rpy"] = node3(t.rpy());
+  if (t.has_turn()) n["turn"] = node3(t.turn());
   return n;
 }
 
@@ -100,6 +106,10 @@ void targetMessage(const sequencer::TargetSpec& t, const sequencer::System& s,
     const Eigen::Vector3d ypr = t.rotation->eulerAngles(2, 1, 0);
     out.has_rotation(true);
     setVec3(out.rpy(), Eigen::Vector3d(ypr[2], ypr[1], ypr[0]));
+  }
+  if (t.turn) {
+    out.has_turn(true);
+    setVec3(out.turn(), *t.turn);
   }
 }
 

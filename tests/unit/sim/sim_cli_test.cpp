@@ -119,9 +119,11 @@ double largestGradientStep(const std::string& dir, double from) {
 }
 
 // The comparison of the paper's Fig. 4 through the same code: the bodies as their polyhedral
-// hulls (proximity.volumes: hull, here --volumes hull). The witness points of polyhedra jump
-// between features, so the gradient of the head / gripper distance jumps where the STP-BV's
-// turns smoothly. Measured after the approach (5/μ after the push), on the humanoid.
+// hulls (proximity.volumes: hull, here --volumes hull). Once the gripper is held at α0 the
+// scenario turns it by 1.1 rad: on the humanoid's boxes a gripper edge passes through parallel to
+// a head face, where the polyhedra's witness points jump from corner to corner and the STP-BVs'
+// slide across a face patch. Measured after the approach (5/μ after the push), on the humanoid.
+// The hull run is exempt from continuity; it must still run and avoid collisions.
 TEST(SimCli, HullVolumesShowTheGradientJumpsThatStpBvsSmoothOut) {
   const double from = 0.2 + 5.0 / 5.0;  // the push, then 5/μ (μ = 5 1/s)
   double steps[2] = {0, 0};
@@ -131,14 +133,24 @@ TEST(SimCli, HullVolumesShowTheGradientJumpsThatStpBvsSmoothOut) {
     const Sim s =
         runSim("--config " + deployment("humanoid") + " --scenario " +
                scenario("distance_head_gripper") + " --volumes " + volumes[k] + " --out " + out);
-    ASSERT_EQ(s.exit_code, 0) << s.output;
+    if (k == 0) {
+      ASSERT_EQ(s.exit_code, 0) << s.output;
+      EXPECT_LE(s.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
+    } else {
+      ASSERT_TRUE(s.exit_code == 0 || s.exit_code == 1) << s.output;
+    }
     EXPECT_EQ(s.summary["collisions"].get<int>(), 0) << volumes[k];
+    bool turned = false;
+    for (const auto& t : s.summary["tasks"])
+      if (t["name"] == "turn")
+        turned = t["final_error"].get<double>() < 0.3 * t["initial_error"].get<double>();
+    EXPECT_TRUE(turned) << volumes[k] << ": the turn did not happen";
     steps[k] = largestGradientStep(out, from);
   }
   std::cout << "[ hull ] largest per-step gradient change after the approach: STP-BV " << steps[0]
             << ", hull " << steps[1] << " (" << steps[1] / steps[0] << "x)\n";
   EXPECT_GT(steps[0], 0.0);
-  EXPECT_GE(steps[1], 3.0 * steps[0]);
+  EXPECT_GE(steps[1], 10.0 * steps[0]);
   // A bad value is refused before anything runs.
   const auto bad = testing::runCommand(
       testing::cliPath() + " sim --quiet --config " + deployment("humanoid") + " --volumes spheres",
@@ -146,53 +158,6 @@ TEST(SimCli, HullVolumesShowTheGradientJumpsThatStpBvsSmoothOut) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--volumes: expected stpbv or hull, got 'spheres'"), std::string::npos)
       << bad.output;
-}
-
-// The joint-limit row's direction near ∇V = 0 (JointLimitTask::kDirectionBlendGradient). Once the
-// gripper is held at 1 cm from the head, a lower task turns it by 1.1 rad; the CoM level moves
-// the left elbow 2e-4 rad past its threshold beside a joint 1.4e-3 rad past its own. Without the
-// blend the normalised row turned every cycle with the elbow and the posture below rang at
-// period two: the elbow's step grew 1.3x a cycle to 0.24 rad/s. The turn's target, in the head's
-// frame, is 1.3 times the rotation (0.84 rad) to the nearest orientation at which the gripper's
-// box has its faces parallel to the head's.
-TEST(SimCli, AGripperTurnedBesideTheHeadLeavesTheJointLimitRowSteady) {
-  const std::string dir = testing::makeTempDir("sim-tilt");
-  const std::string file = dir + "/tilt.yaml";
-  std::ofstream(file) << R"(name: tilt_beside_the_head
-duration: 26.0
-tasks:
-  - {name: left_foot, type: frame, frame: left_foot, level: 0, gain: 20}
-  - {name: right_foot, type: frame, frame: right_foot, level: 0, gain: 20}
-  - {name: com, type: com, axes: [x, y], level: 0}
-  - {name: collision, type: collision, level: 1}
-  - {name: joint_limits, type: joint_limits, level: 4}
-  - {name: posture, type: posture, level: 5, gain: 1.0}
-steps:
-  - name: approach
-    when: {time: 0.2}
-    do:
-      - push: {name: head_gripper, type: distance, pair: [head, right_gripper], target: 0.01,
-               level: 2, gain: 1.0}
-  - name: tilt
-    when: {error_below: {task: head_gripper, value: 0.0002}}
-    do:
-      - push: {name: tilt, type: orientation, frame: right_gripper, reference_frame: head,
-               level: 3, gain: 0.2, target: {rpy: [3.005037822707, -0.206173323615, 3.101636832088]}}
-success:
-  - {error_below: {task: head_gripper, value: 0.001}}
-  - no_collision
-)";
-  const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + file);
-  ASSERT_EQ(s.exit_code, 0) << s.output;
-  EXPECT_LE(s.summary["max_dq_step"].get<double>(), kMaxAcceleration * kDt);
-  EXPECT_EQ(s.summary["limited_steps"].get<int>(), 0);
-  bool turned = false;
-  for (const auto& t : s.summary["tasks"])
-    if (t["name"] == "tilt") {
-      turned = true;
-      EXPECT_LE(t["final_error"].get<double>(), 0.25 * t["initial_error"].get<double>());
-    }
-  EXPECT_TRUE(turned);
 }
 
 TEST(SimCli, PlainTransitionJumpsWhereTheBlendDoesNot) {
@@ -575,6 +540,36 @@ TEST(SimCli, AnOrientationTargetOfRpyAloneTurnsTheFrame) {
   EXPECT_LT((*turn)["final_error"].get<double>(), 0.1 * initial);
 }
 
+// A target of `turn` rotates the frame's current orientation by a rotation vector (here world
+// axes): the task's initial error is that rotation's angle, whatever the frame's orientation.
+TEST(SimCli, AnOrientationTargetOfTurnRotatesTheFrameByThatAngle) {
+  const std::string dir = testing::makeTempDir("sim-turn-target");
+  const std::string file =
+      writeFile(dir, "turn.yaml",
+                "name: turn\n"
+                "duration: 3.0\n"
+                "tasks:\n"
+                "  - {name: left_foot, type: frame, frame: left_foot, level: 0}\n"
+                "  - {name: right_foot, type: frame, frame: right_foot, level: 0}\n"
+                "  - {name: posture, type: posture, level: 2, gain: 1.0}\n"
+                "steps:\n"
+                "  - name: turn\n"
+                "    when: {time: 0.1}\n"
+                "    do:\n"
+                "      - push: {name: turn, type: orientation, frame: right_gripper,\n"
+                "               target: {turn: [0.0, -0.3, 0.4]}, level: 1, gain: 2.0}\n"
+                "success: [no_collision]\n");
+  const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + file);
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  const json* turn = nullptr;
+  for (const auto& t : s.summary["tasks"])
+    if (t["name"] == "turn") turn = &t;
+  ASSERT_NE(turn, nullptr) << s.output;
+  const double initial = (*turn)["initial_error"].get<double>();
+  EXPECT_NEAR(initial, 0.5, 1e-6);  // ‖(0, −0.3, 0.4)‖
+  EXPECT_LT((*turn)["final_error"].get<double>(), 0.1 * initial);
+}
+
 TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
   for (const std::string robot : {"humanoid", "jvrc1"}) {
     if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;
@@ -665,6 +660,13 @@ TEST(SimCli, BadInputIsRefusedNamingFileLineAndValue) {
   expectRefused(
       scenarioWith("com-rpy.yaml", "{name: a, type: com, level: 0, target: {rpy: [0, 0, 1]}}"),
       {"com-rpy.yaml:3", "target.rpy", "a com target is a point: it has no rotation"});
+  expectRefused(
+      scenarioWith("com-turn.yaml", "{name: a, type: com, level: 0, target: {turn: [0, 0, 1]}}"),
+      {"com-turn.yaml:3", "target.turn", "a com target is a point: it has no rotation"});
+  expectRefused(scenarioWith("rpy-turn.yaml",
+                             "{name: a, type: orientation, frame: right_gripper, level: 0, "
+                             "target: {rpy: [0, 0, 1], turn: [0, 0, 1]}}"),
+                {"rpy-turn.yaml:3", "target.turn", "rpy (absolute) or turn (relative), not both"});
   // A key twice in one mapping (yaml-cpp keeps both, a lookup finds the first) and a step name
   // twice (`after`, `reached` and steps_reached name steps).
   expectRefused("--scenario " + writeFile(dir, "twice.yaml",

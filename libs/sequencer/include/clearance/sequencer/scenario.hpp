@@ -37,6 +37,9 @@ struct TargetSpec {
   Kind kind = Kind::Current;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< absolute point, or offset (Frame too)
   std::optional<Eigen::Matrix3d> rotation;             ///< absolute rotation (rpy in the file)
+  /// A rotation vector (rad, reference-frame axes) applied to the current target orientation:
+  /// R ← exp([turn]×) R (`turn` in the file; exclusive with rpy).
+  std::optional<Eigen::Vector3d> turn;
   std::string name;  ///< obstacle name (Obstacle) or frame link (Frame, resolved)
   int link = -1;     ///< Frame
 };
