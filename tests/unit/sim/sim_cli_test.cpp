@@ -507,10 +507,10 @@ TEST(SimCli, DamperOverridesApplyByPairPattern) {
   EXPECT_NE(refused.output.find("damper_overrides"), std::string::npos) << refused.output;
 }
 
-// A target of `rpy` alone sets the rotation and keeps the current position: pushed as a task, it
-// was once taken for `current` (the rotation dropped, the task's error 0 from the start).
-TEST(SimCli, AnOrientationTargetOfRpyAloneTurnsTheFrame) {
-  const std::string dir = testing::makeTempDir("sim-rpy-target");
+/// Pushes an orientation task on the right gripper with `target` at 0.1 s (feet held, posture
+/// below), runs 3 s and returns the summary's entry for the task.
+json orientationTargetRun(const std::string& tag, const std::string& target) {
+  const std::string dir = testing::makeTempDir(tag);
   const std::string file =
       writeFile(dir, "turn.yaml",
                 "name: turn\n"
@@ -524,50 +524,37 @@ TEST(SimCli, AnOrientationTargetOfRpyAloneTurnsTheFrame) {
                 "    when: {time: 0.1}\n"
                 "    do:\n"
                 "      - push: {name: turn, type: orientation, frame: right_gripper,\n"
-                "               target: {rpy: [0.0, -0.5, 0.0]}, level: 1, gain: 2.0}\n"
-                "success: [no_collision]\n");
+                "               target: " +
+                    target +
+                    ", level: 1, gain: 2.0}\n"
+                    "success: [no_collision]\n");
   const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + file);
-  ASSERT_EQ(s.exit_code, 0) << s.output;
-  const json* turn = nullptr;
+  EXPECT_EQ(s.exit_code, 0) << s.output;
   for (const auto& t : s.summary["tasks"])
-    if (t["name"] == "turn") turn = &t;
-  ASSERT_NE(turn, nullptr) << s.output;
+    if (t["name"] == "turn") return t;
+  ADD_FAILURE() << "no task 'turn' in " << s.output;
+  return json{{"initial_error", 0.0}, {"final_error", 1.0}};
+}
+
+// A target of `rpy` alone sets the rotation and keeps the current position: pushed as a task, it
+// was once taken for `current` (the rotation dropped, the task's error 0 from the start).
+TEST(SimCli, AnOrientationTargetOfRpyAloneTurnsTheFrame) {
+  const json turn = orientationTargetRun("sim-rpy-target", "{rpy: [0.0, -0.5, 0.0]}");
   // The gripper hangs about 0.1 rad off the world's axes at the reference posture (the arm's
   // 0.1 rad roll), so the target lies about 0.5 rad away.
-  const double initial = (*turn)["initial_error"].get<double>();
+  const double initial = turn["initial_error"].get<double>();
   EXPECT_GT(initial, 0.45);
   EXPECT_LT(initial, 0.6);
-  EXPECT_LT((*turn)["final_error"].get<double>(), 0.1 * initial);
+  EXPECT_LT(turn["final_error"].get<double>(), 0.1 * initial);
 }
 
 // A target of `turn` rotates the frame's current orientation by a rotation vector (here world
 // axes): the task's initial error is that rotation's angle, whatever the frame's orientation.
 TEST(SimCli, AnOrientationTargetOfTurnRotatesTheFrameByThatAngle) {
-  const std::string dir = testing::makeTempDir("sim-turn-target");
-  const std::string file =
-      writeFile(dir, "turn.yaml",
-                "name: turn\n"
-                "duration: 3.0\n"
-                "tasks:\n"
-                "  - {name: left_foot, type: frame, frame: left_foot, level: 0}\n"
-                "  - {name: right_foot, type: frame, frame: right_foot, level: 0}\n"
-                "  - {name: posture, type: posture, level: 2, gain: 1.0}\n"
-                "steps:\n"
-                "  - name: turn\n"
-                "    when: {time: 0.1}\n"
-                "    do:\n"
-                "      - push: {name: turn, type: orientation, frame: right_gripper,\n"
-                "               target: {turn: [0.0, -0.3, 0.4]}, level: 1, gain: 2.0}\n"
-                "success: [no_collision]\n");
-  const Sim s = runSim("--config " + deployment("humanoid") + " --scenario " + file);
-  ASSERT_EQ(s.exit_code, 0) << s.output;
-  const json* turn = nullptr;
-  for (const auto& t : s.summary["tasks"])
-    if (t["name"] == "turn") turn = &t;
-  ASSERT_NE(turn, nullptr) << s.output;
-  const double initial = (*turn)["initial_error"].get<double>();
+  const json turn = orientationTargetRun("sim-turn-target", "{turn: [0.0, -0.3, 0.4]}");
+  const double initial = turn["initial_error"].get<double>();
   EXPECT_NEAR(initial, 0.5, 1e-6);  // ‖(0, −0.3, 0.4)‖
-  EXPECT_LT((*turn)["final_error"].get<double>(), 0.1 * initial);
+  EXPECT_LT(turn["final_error"].get<double>(), 0.1 * initial);
 }
 
 TEST(SimCli, WalkKeepsTheSupportFootAndAdvances) {
