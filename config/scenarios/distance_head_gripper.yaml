@@ -3,9 +3,9 @@
 # gradient stays continuous and the distance decays exponentially at λ/2. Once the gripper is
 # held at α0 (|δ − α0| < 0.1 mm, where the fit of the decay ends), a lower task turns it by
 # 1.1 rad about a fixed axis of the head's frame while the distance task holds it: on the
-# humanoid's boxes the turn takes a gripper edge through parallel to a head face, where the
-# polyhedra's witness points jump from corner to corner (`--volumes hull`, Fig. 4) and the
-# STP-BVs' slide across a face patch.
+# humanoid's boxes the turn brings extended features of the two bodies parallel, where the
+# polyhedra's witness points jump between them (`--volumes hull`, Fig. 4) while the STP-BVs'
+# move continuously.
 name: distance_head_gripper
 duration: 28.0
 tasks:
