@@ -120,9 +120,9 @@ double largestGradientStep(const std::string& dir, double from) {
 
 // The comparison of the paper's Fig. 4 through the same code: the bodies as their polyhedral
 // hulls (proximity.volumes: hull, here --volumes hull). Once the gripper is held at α0 the
-// scenario turns it by 1.1 rad: on the humanoid's boxes a gripper edge passes through parallel to
-// a head face, where the polyhedra's witness points jump from corner to corner and the STP-BVs'
-// slide across a face patch. Measured after the approach (5/μ after the push), on the humanoid.
+// scenario turns it by 1.1 rad: on the humanoid's boxes the turn brings extended features of the
+// two bodies parallel, where the polyhedra's witness points jump between them and the STP-BVs'
+// move continuously. Measured after the approach (5/μ after the push), on the humanoid.
 // The hull run is exempt from continuity; it must still run and avoid collisions.
 TEST(SimCli, HullVolumesShowTheGradientJumpsThatStpBvsSmoothOut) {
   const double from = 0.2 + 5.0 / 5.0;  // the push, then 5/μ (μ = 5 1/s)
