@@ -202,6 +202,7 @@ int run(const ct::ServiceArgs& args) {
     status.transition(!step.stack_changed ? std::string()
                       : !applied.empty()  ? applied.substr(0, 255)
                       : step.rows_changed ? std::string("constraint row")
+                      : step.data_changed ? std::string("task data")
                                           : std::string("resume"));
     status.dq_jump(step.stack_changed ? step.dq_jump : 0.0);
     status.plain_jump(step.stack_changed ? step.plain_jump : 0.0);

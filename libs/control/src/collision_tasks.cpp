@@ -235,7 +235,13 @@ void DistanceTask::update(const TaskContext& c) noexcept {
   // and is never singular, so the distance decays as exp(−λt/2) down to the solver's precision.
   jacobian_.setZero();
   const DistanceSample* s = findSample(c, pair_);
-  if (!s || !s->gradient) {
+  const bool has_sample = s && s->gradient;
+  // Without its pair the row is zero; the cycle it comes (or goes) changes the stack, which the
+  // controller blends (a pushed task whose pair came two frames later stepped q̇ by 0.36 rad/s in
+  // the distributed run).
+  if (has_sample != had_sample_) data_change_ = has_sample ? 1 : -1;
+  had_sample_ = has_sample;
+  if (!has_sample) {
     error_[0] = 0.0;
     reference_[0] = 0.0;
     return;

@@ -475,6 +475,8 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   context.previous_command = &previous_;
   ConstraintRows::Changes rows;
   int rows_level = std::numeric_limits<int>::max();
+  Change data_change = Change::None;
+  int data_level = std::numeric_limits<int>::max();
   int level_index = joint_bounds_ ? 0 : -1, previous_level = 0;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     Entry& e = entries_[i];
@@ -486,6 +488,15 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     rows.assigned += c.assigned;
     rows.released += c.released;
     if (c.assigned + c.released > 0) rows_level = std::min(rows_level, e.level);
+    if (const int d = e.task->takeDataChange(); d != 0) {
+      if (d < 0 || data_change == Change::None)
+        data_change = d < 0 ? Change::Remove : Change::Update;
+      data_level = std::min(data_level, e.level);
+    }
+  }
+  if (data_change != Change::None) {
+    if (pending_ == Change::None) report_.data_changed = true;
+    markChange(data_change, data_level);
   }
   // A new row keeps q̇ by itself (it starts from its current task velocity) unless a joint-space
   // blend is running, which the row cannot see: then the blend is re-based (eq. 7).

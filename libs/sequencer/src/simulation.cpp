@@ -334,6 +334,7 @@ SimResult Run::run() {
       result_.transitions.push_back({t,
                                      !pending_events_.empty() ? pending_events_
                                      : rep.rows_changed       ? "constraint row"
+                                     : rep.data_changed       ? "task data"
                                                               : "resume",
                                      rep.dq_jump, rep.plain_jump});
     pending_events_.clear();

@@ -674,6 +674,50 @@ TEST(ControllerDistances, DistanceTaskRegulatesASyntheticDistance) {
   EXPECT_NEAR(distance_task->errorNorm(), std::abs(distance_task->distance() - target), 1e-15);
 }
 
+// A distance task pushed before its pair has an exact sample (a distributed proximity server
+// computes a task's pair from the frame after it learns of the task): the row is zero until the
+// sample comes, and the cycle it comes is a stack change that the controller blends (eq. 7), as
+// is the cycle it goes (a removal). In the distributed run the arrival stepped q̇ by 0.36 rad/s.
+TEST(ControllerDistances, APairThatArrivesAfterItsTaskIsBlendedIn) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = stance(m);
+  const ControllerSettings settings = settingsFor();
+  const double bound = settings.max_acceleration * settings.dt;
+  for (const Transition transition : {Transition::Task, Transition::Plain}) {
+    Controller c(m, settingsFor(transition), kPairCapacity);
+    c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 1.0, q0), 1);
+    LinearDistance dist(m, q0, 1.0, 6);
+    Sim sim{m, settings.dt, q0};
+    std::vector<DistanceSample> samples(1);
+    VectorXd last = VectorXd::Zero(m.nv);
+    double worst_step = 0.0;
+    int arrivals = 0, losses = 0;
+    for (int k = 0; k < 600; ++k) {
+      if (k == 100)
+        c.push(std::make_unique<control::DistanceTask>("distance", m.nv, 2, 0.15, 2.0), 0);
+      // The pair's sample from two cycles after the push until k = 400, then none.
+      ProximityInput p = sim.noDistances();
+      if (k >= 102 && k < 400) {
+        samples[0] = sampleAt(dist, sim.q, 2, 0.05);
+        p.samples = samples.data();
+        p.count = 1;
+      }
+      const VectorXd& v = sim.step(c, p);
+      ASSERT_TRUE(v.allFinite());
+      if (c.report().data_changed) (k < 400 ? arrivals : losses) += 1;
+      if (k > 0) worst_step = std::max(worst_step, (v - last).lpNorm<Eigen::Infinity>());
+      last = v;
+    }
+    EXPECT_EQ(arrivals, 1);
+    EXPECT_EQ(losses, 1);
+    if (transition == Transition::Task) {
+      EXPECT_LE(worst_step, bound);
+    } else {
+      EXPECT_GT(worst_step, 2 * bound) << "the plain law should jump where the blend does not";
+    }
+  }
+}
+
 TEST(ControllerDistances, OldProximityFramesAreCorrectedToTheCurrentState) {
   const model::Model& m = humanoid();
   const VectorXd q0 = stance(m);

@@ -102,6 +102,7 @@ const char* faultName(Fault fault);
 struct StepReport {
   bool stack_changed = false;       ///< a transition started this step
   bool rows_changed = false;        ///< ...because a constraint row was assigned or released
+  bool data_changed = false;        ///< ...because a task's data came or went (takeDataChange)
   double dq_jump = 0.0;             ///< ‖q̇ − q̇(τ⁻)‖∞ at this step's change
   double plain_jump = 0.0;          ///< what eq. 4 alone would have jumped
   double priority_violation = 0.0;  ///< largest ‖J_i · joint-space blend term‖ over the levels

@@ -63,6 +63,11 @@ class Task {
   /// task references and cannot push the new constraint's pair on (a joint-space blend there
   /// overrode the braking row and let JVRC-1 collide).
   virtual ConstraintRows::Changes changedRows() { return {}; }
+  /// +1 when this cycle's update() gave the task its rows' data after a cycle without (a
+  /// distance task's pair, which a distributed proximity server computes exactly only from the
+  /// frame after it learns of the task), −1 when it lost them; 0 otherwise. Each is a stack change:
+  /// an arrival is blended like a push (eq. 7), a loss like a removal. Reading clears it.
+  virtual int takeDataChange() noexcept { return 0; }
   /// At a stack change: each constraint row asks this cycle what it asked the last one, and its
   /// braking resumes a cycle later (ConstraintRows::holdOneCycle).
   virtual void holdConstraintRows() noexcept {}

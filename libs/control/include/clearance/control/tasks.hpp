@@ -285,6 +285,11 @@ class DistanceTask final : public Task {
   const char* type() const override { return "distance"; }
   void update(const TaskContext& context) noexcept override;
   double errorNorm() const override { return std::abs(distance_ - target_); }
+  int takeDataChange() noexcept override {
+    const int c = data_change_;
+    data_change_ = 0;
+    return c;
+  }
   PairKey pair() const { return pair_; }
   double distance() const { return distance_; }
   void setTarget(double alpha0) { target_ = alpha0; }
@@ -293,6 +298,8 @@ class DistanceTask final : public Task {
   PairKey pair_;
   double target_;
   double distance_ = 0.0;
+  bool had_sample_ = false;  ///< the last update found the pair's exact sample
+  int data_change_ = 0;      ///< takeDataChange()
 };
 
 }  // namespace clearance::control
