@@ -75,9 +75,13 @@ void Recorder::Impl::poll() {
       TaskStats& ts = tasks[name];
       if (!ts.seen) {
         ts.seen = true;
-        ts.initial = t.error();
         ts.level = t.level();
         task_order.push_back(name);
+      }
+      // A task whose data come after it (a distance task's pair) reports NaN until then.
+      if (!ts.has_initial && std::isfinite(t.error())) {
+        ts.has_initial = true;
+        ts.initial = t.error();
       }
       ts.final = t.error();
       row.task_error[name] = t.error();

@@ -247,6 +247,7 @@ void DistanceTask::update(const TaskContext& c) noexcept {
     return;
   }
   distance_ = s->distance;
+  seen_sample_ = true;
   error_[0] = distance_ - target_;
   jacobian_.row(0) = s->gradientVector(static_cast<int>(jacobian_.cols())).transpose();
   reference_[0] = -0.5 * gain_ * error_[0];

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "clearance/control/constraint_rows.hpp"
@@ -284,7 +285,10 @@ class DistanceTask final : public Task {
   DistanceTask(std::string name, int nv, PairKey pair, double target, double gain);
   const char* type() const override { return "distance"; }
   void update(const TaskContext& context) noexcept override;
-  double errorNorm() const override { return std::abs(distance_ - target_); }
+  /// |δ − α0|; NaN until the pair's first exact sample (unknown, not |α0|), then the last one's.
+  double errorNorm() const override {
+    return seen_sample_ ? std::abs(distance_ - target_) : std::numeric_limits<double>::quiet_NaN();
+  }
   int takeDataChange() noexcept override {
     const int c = data_change_;
     data_change_ = 0;
@@ -298,8 +302,9 @@ class DistanceTask final : public Task {
   PairKey pair_;
   double target_;
   double distance_ = 0.0;
-  bool had_sample_ = false;  ///< the last update found the pair's exact sample
-  int data_change_ = 0;      ///< takeDataChange()
+  bool had_sample_ = false;   ///< the last update found the pair's exact sample
+  bool seen_sample_ = false;  ///< some update has
+  int data_change_ = 0;       ///< takeDataChange()
 };
 
 }  // namespace clearance::control
