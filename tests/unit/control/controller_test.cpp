@@ -692,9 +692,10 @@ TEST(ControllerDistances, APairThatArrivesAfterItsTaskIsBlendedIn) {
     VectorXd last = VectorXd::Zero(m.nv);
     double worst_step = 0.0;
     int arrivals = 0, losses = 0;
+    auto task = std::make_unique<control::DistanceTask>("distance", m.nv, 2, 0.15, 2.0);
+    const control::DistanceTask* distance = task.get();
     for (int k = 0; k < 600; ++k) {
-      if (k == 100)
-        c.push(std::make_unique<control::DistanceTask>("distance", m.nv, 2, 0.15, 2.0), 0);
+      if (k == 100) c.push(std::move(task), 0);
       // The pair's sample from two cycles after the push until k = 400, then none.
       ProximityInput p = sim.noDistances();
       if (k >= 102 && k < 400) {
@@ -705,6 +706,8 @@ TEST(ControllerDistances, APairThatArrivesAfterItsTaskIsBlendedIn) {
       const VectorXd& v = sim.step(c, p);
       ASSERT_TRUE(v.allFinite());
       if (c.report().data_changed) (k < 400 ? arrivals : losses) += 1;
+      // Its error is unknown (NaN) until the first sample, not |α0|; then the last sample's.
+      if (k >= 100) EXPECT_EQ(std::isnan(distance->errorNorm()), k < 102) << k;
       if (k > 0) worst_step = std::max(worst_step, (v - last).lpNorm<Eigen::Infinity>());
       last = v;
     }
