@@ -707,7 +707,9 @@ TEST(ControllerDistances, APairThatArrivesAfterItsTaskIsBlendedIn) {
       ASSERT_TRUE(v.allFinite());
       if (c.report().data_changed) (k < 400 ? arrivals : losses) += 1;
       // Its error is unknown (NaN) until the first sample, not |α0|; then the last sample's.
-      if (k >= 100) EXPECT_EQ(std::isnan(distance->errorNorm()), k < 102) << k;
+      if (k >= 100) {
+        EXPECT_EQ(std::isnan(distance->errorNorm()), k < 102) << k;
+      }
       if (k > 0) worst_step = std::max(worst_step, (v - last).lpNorm<Eigen::Infinity>());
       last = v;
     }
