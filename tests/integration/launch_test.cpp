@@ -290,6 +290,36 @@ TEST_F(Launch, BallScenarioAsFourProcessesFollowsTheInProcessRun) {
   EXPECT_TRUE(d["refused_commands"].empty()) << d["refused_commands"].dump();
 }
 
+// The default deployment's own scenario (distance_head_gripper) as four processes: its distance
+// task's pair is computed exactly only from the frame after the controller lists it, so its
+// sample arrives a cycle or two after the push. That arrival is blended like a push (the run
+// stepped q̇ by 0.36 rad/s there), and the task's first reported error is the true distance's
+// (0.72 m from α0), not |α0| from before the sample. Then the turn must reach the controller
+// through DDS (TargetSpec.has_turn) and turn the gripper.
+TEST_F(Launch, DefaultScenarioStaysWithinTheStepBoundWhenItsPairArrivesLate) {
+  const std::string out = testing::makeTempDir("launch-dhg");
+  const auto run = testing::runCommand(testing::shellEnv(testing::testDomain(39)) + testing::cli() +
+                                           " launch --config " + deploymentPath() + " --record " +
+                                           out + " --timeout 120",
+                                       true);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const json d = json::parse(testing::readFile(out + "/summary.json"));
+  EXPECT_TRUE(d["success"].get<bool>()) << d["success_report"].dump();
+  EXPECT_EQ(d["collisions"].get<int>(), 0);
+  EXPECT_LE(d["max_dq_step"].get<double>(), 20.0 * kDt);  // q̈_max·dt
+  bool arrival = false;
+  for (const auto& t : d["transitions"])
+    arrival = arrival || t["event"] == "task data";
+  EXPECT_TRUE(arrival) << d["transitions"].dump();
+  std::map<std::string, json> tasks;
+  for (const auto& t : d["tasks"])
+    tasks[t["name"].get<std::string>()] = t;
+  ASSERT_TRUE(tasks.count("head_gripper") && tasks.count("turn")) << d["tasks"].dump();
+  EXPECT_GT(tasks["head_gripper"]["initial_error"].get<double>(), 0.5);
+  EXPECT_LT(tasks["turn"]["final_error"].get<double>(),
+            0.3 * tasks["turn"]["initial_error"].get<double>());
+}
+
 TEST_F(Launch, MalformedCommandsFromAnotherAppAreRefusedAndChangeNothing) {
   const int domain = testing::testDomain(37);
   const std::string out = testing::makeTempDir("launch-ball-bad");
