@@ -79,10 +79,7 @@ void Recorder::Impl::poll() {
         task_order.push_back(name);
       }
       // A task whose data come after it (a distance task's pair) reports NaN until then.
-      if (!ts.has_initial && std::isfinite(t.error())) {
-        ts.has_initial = true;
-        ts.initial = t.error();
-      }
+      if (std::isnan(ts.initial) && std::isfinite(t.error())) ts.initial = t.error();
       ts.final = t.error();
       row.task_error[name] = t.error();
     }

@@ -55,9 +55,9 @@ struct Recorder::Impl {
   };
   struct TaskStats {
     int level = 0;
-    double initial = std::numeric_limits<double>::quiet_NaN(), final = 0;
+    double initial = std::numeric_limits<double>::quiet_NaN();  ///< the first finite error
+    double final = 0;
     bool seen = false;
-    bool has_initial = false;  ///< initial is the first finite error reported
   };
 
   /// Takes what arrived on every topic.
