@@ -9,7 +9,11 @@
 // 2-5k triangles): the seconds to build its bodies and its automatic pair set, and one proximity
 // cycle (distances and gradients) over the automatic pairs and over every candidate pair, timed
 // along a joint path within the limits (at most 1 rad/s per joint at 200 Hz).
-// Prints figures; never pass/fail.
+// The pairs and the humanoid's cycles are measured pinned to each CPU the process may use, in
+// turn, the pairs with the cost of a dependent load through 4 and 16 MB on that CPU: on a VM the
+// vCPUs' shares of the last-level cache can differ (another tenant on the same cache), and the
+// tails follow them (run under `taskset -c N` to measure one CPU only). Prints figures; never
+// pass/fail.
 //
 // The trajectory (in a's frame, 200 Hz-like): b's orientation turns about a slowly turning axis
 // by 0.01 rad per query; b's centre moves along a slowly turning direction u, and along u a
@@ -25,6 +29,8 @@
 #include <cstdlib>
 #include <random>
 #include <vector>
+
+#include <sched.h>
 
 #include "clearance/config/deployment.hpp"
 #include "clearance/geometry/convex_hull.hpp"
@@ -132,19 +138,68 @@ class Trajectory {
   int step_ = 0;
 };
 
-void run(int vertices) {
-  const auto pa = ellipsoidPoints(vertices, Eigen::Vector3d(0.12, 0.08, 0.06));
-  const auto pb = ellipsoidPoints(vertices, Eigen::Vector3d(0.10, 0.07, 0.05));
-  geometry::StpBvOptions options;
-  options.r = kSmallRadius;
-  options.R = kBigRadius;
-  const auto t0 = Clock::now();
-  const geometry::StpBv a = geometry::buildStpBv(pa, options);
-  const geometry::StpBv b = geometry::buildStpBv(pb, options);
-  const double build_s = std::chrono::duration<double>(Clock::now() - t0).count() / 2.0;
-  const auto hull_a = geometry::computeConvexHull(pa), hull_b = geometry::computeConvexHull(pb);
-  fcl::CollisionObjectd fa(fclConvex(hull_a), fcl::Transform3d::Identity());
-  fcl::CollisionObjectd fb(fclConvex(hull_b), fcl::Transform3d::Identity());
+/// The bodies of one pair size, built once and measured on every CPU.
+struct PairBodies {
+  geometry::StpBv a, b;
+  fcl::CollisionObjectd fa, fb;
+};
+
+/// Nanoseconds per dependent load through a random cycle over `bytes` of memory: the cost of a
+/// walk step that misses, for the working set of a pair (two 5000-vertex bodies hold ~16 MB of
+/// patches and limits). On a VM the share of the last-level cache a vCPU gets can differ from
+/// one vCPU to the other (another tenant on the same cache), and the query tails follow it.
+double dependentLoadNs(std::size_t bytes) {
+  const std::size_t n = bytes / sizeof(std::size_t);
+  std::vector<std::size_t> order(n), next(n);
+  for (std::size_t i = 0; i < n; ++i)
+    order[i] = i;
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(1u));
+  for (std::size_t i = 0; i < n; ++i)
+    next[order[i]] = order[(i + 1) % n];
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < n; ++k)  // one lap warms what fits
+    j = next[j];
+  constexpr int kLoads = 4000000;
+  const auto s = Clock::now();
+  for (int k = 0; k < kLoads; ++k)
+    j = next[j];
+  const double ns = std::chrono::duration<double, std::nano>(Clock::now() - s).count() / kLoads;
+  volatile std::size_t sink = j;
+  (void)sink;
+  return ns;
+}
+
+/// The CPUs this process may run on; the pair is measured pinned to each in turn.
+std::vector<int> allowedCpus() {
+  std::vector<int> cpus;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
+}
+
+bool pinTo(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  return sched_setaffinity(0, sizeof(set), &set) == 0;
+}
+
+void pinToAll(const std::vector<int>& cpus) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int cpu : cpus)
+    CPU_SET(cpu, &set);
+  sched_setaffinity(0, sizeof(set), &set);
+}
+
+void measure(const PairBodies& bodies, int vertices, int cpu) {
+  const geometry::StpBv& a = bodies.a;
+  const geometry::StpBv& b = bodies.b;
+  fcl::CollisionObjectd fa = bodies.fa;
+  fcl::CollisionObjectd fb = bodies.fb;
   fcl::DistanceRequestd request(true);
   request.enable_signed_distance = true;
   request.gjk_solver_type = fcl::GST_LIBCCD;
@@ -189,8 +244,8 @@ void run(int vertices) {
     fcl::distance(&fa, &fb, request, fr);
     theirs[g].push_back(std::chrono::duration<double, std::micro>(Clock::now() - fs).count());
   }
-  std::printf("\n%d hull vertices per body: %zu patches (a), build %.2f s per body\n", vertices,
-              static_cast<std::size_t>(a.patchCount()), build_s);
+  std::printf("  on CPU %d (dependent load through 4 MB %.0f ns, 16 MB %.0f ns):\n", cpu,
+              dependentLoadNs(4u << 20), dependentLoadNs(16u << 20));
   std::printf("  %-13s %6s %7s %11s | %9s %9s %9s | %9s %9s %9s\n", "status", "share", "queries",
               "iter mean/max", "median us", "p99 us", "max us", "FCL med", "FCL p99", "FCL max");
   for (int g = 0; g < kRegimes; ++g) {
@@ -210,6 +265,32 @@ void run(int vertices) {
               worst_depth_error, uncapped_capped);
 }
 
+void run(int vertices, const std::vector<int>& cpus) {
+  const auto pa = ellipsoidPoints(vertices, Eigen::Vector3d(0.12, 0.08, 0.06));
+  const auto pb = ellipsoidPoints(vertices, Eigen::Vector3d(0.10, 0.07, 0.05));
+  geometry::StpBvOptions options;
+  options.r = kSmallRadius;
+  options.R = kBigRadius;
+  const auto t0 = Clock::now();
+  geometry::StpBv a = geometry::buildStpBv(pa, options);
+  geometry::StpBv b = geometry::buildStpBv(pb, options);
+  const double build_s = std::chrono::duration<double>(Clock::now() - t0).count() / 2.0;
+  const auto hull_a = geometry::computeConvexHull(pa), hull_b = geometry::computeConvexHull(pb);
+  const PairBodies bodies{std::move(a), std::move(b),
+                          fcl::CollisionObjectd(fclConvex(hull_a), fcl::Transform3d::Identity()),
+                          fcl::CollisionObjectd(fclConvex(hull_b), fcl::Transform3d::Identity())};
+  std::printf("\n%d hull vertices per body: %zu patches (a), build %.2f s per body\n", vertices,
+              static_cast<std::size_t>(bodies.a.patchCount()), build_s);
+  for (int cpu : cpus) {
+    if (!pinTo(cpu)) {
+      std::printf("  CPU %d: could not pin the process there\n", cpu);
+      continue;
+    }
+    measure(bodies, vertices, cpu);
+  }
+  pinToAll(cpus);
+}
+
 /// A joint path within the limits, at most 1 rad/s per joint, sampled at 200 Hz.
 std::vector<Eigen::VectorXd> jointPath(const model::Model& m, const Eigen::VectorXd& q0, int n) {
   std::vector<Eigen::VectorXd> out;
@@ -226,7 +307,7 @@ std::vector<Eigen::VectorXd> jointPath(const model::Model& m, const Eigen::Vecto
   return out;
 }
 
-void runSyntheticHumanoid() {
+void runSyntheticHumanoid(const std::vector<int>& cpus) {
   const std::string dir = clearance::testing::makeTempDir("tails_bench_humanoid");
   const auto robot = clearance::testing::writeSyntheticHumanoid(dir);
   int least = 1 << 30, most = 0;
@@ -253,22 +334,28 @@ void runSyntheticHumanoid() {
     const auto path = jointPath(m, setup.referenceConfiguration(), 2000);
     model::Data kinematics(m);
     proximity::ProximityData data(*setup.proximity);
-    std::vector<double> times;
-    double exact = 0;
-    for (int round = 0; round < 2; ++round) {  // the first round warms the caches
-      for (const auto& q : path) {
-        model::forwardKinematics(m, kinematics, q);
-        const auto s = Clock::now();
-        proximity::computeProximity(*setup.proximity, m, kinematics, *setup.obstacles, data);
-        if (round == 1) {
-          times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - s).count());
-          exact += data.exact_queries;
+    for (int cpu : cpus) {
+      if (!pinTo(cpu)) continue;
+      std::vector<double> times;
+      double exact = 0;
+      for (int round = 0; round < 2; ++round) {  // the first round warms the caches
+        for (const auto& q : path) {
+          model::forwardKinematics(m, kinematics, q);
+          const auto s = Clock::now();
+          proximity::computeProximity(*setup.proximity, m, kinematics, *setup.obstacles, data);
+          if (round == 1) {
+            times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - s).count());
+            exact += data.exact_queries;
+          }
         }
       }
+      std::printf(
+          "    cycle on CPU %d: median %.1f us, p99 %.1f us, max %.1f us; %.1f exact queries a "
+          "cycle\n",
+          cpu, percentile(times, 0.5), percentile(times, 0.99),
+          *std::max_element(times.begin(), times.end()), exact / times.size());
     }
-    std::printf("    cycle: median %.1f us, p99 %.1f us, max %.1f us; %.1f exact queries a cycle\n",
-                percentile(times, 0.5), percentile(times, 0.99),
-                *std::max_element(times.begin(), times.end()), exact / times.size());
+    pinToAll(cpus);
   }
 }
 
@@ -282,13 +369,14 @@ int main(int argc, char** argv) {
       "path: %.3f rad and at most %.3f m per query, signed distance swept between -%.2f\n"
       "and +%.2f m every %d queries; FCL = fcl::distance (libccd, signed) on the hulls.\n",
       kSmallRadius, kBigRadius, kTurnStep, kMaxStep, kDeepest, kFarthest, kWavePeriod);
+  const std::vector<int> cpus = allowedCpus();
   if (argc > 1) {
     for (int i = 1; i < argc; ++i)
-      run(std::atoi(argv[i]));
+      run(std::atoi(argv[i]), cpus);
     return 0;
   }
   for (int vertices : {500, 2000, 5000})
-    run(vertices);
-  runSyntheticHumanoid();
+    run(vertices, cpus);
+  runSyntheticHumanoid(cpus);
   return 0;
 }
