@@ -1,1 +1,0 @@
-namespace clearance::sequencer {}
