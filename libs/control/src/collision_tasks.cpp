@@ -28,7 +28,8 @@ double taskVelocity(const TaskContext& c, const Eigen::Ref<const Eigen::VectorXd
   return c.previous_command ? j.dot(*c.previous_command) : 0.0;
 }
 
-/// Safety over smoothness: a row whose reference still carries an approach (regulation +
+/// Safety over smoothness (the braking rate is the larger of brakingRate and this): a row whose
+/// reference still carries an approach (regulation +
 /// offset < 0 along ∇δ: the pair closes at v) brakes at least hard enough to stop it within the
 /// bound the controller promises below α: v_a·dt + v_a²/(2 q̈_max ‖∇δ‖₁) + kPenetrationSlack (a
 /// cycle's travel, the hardest stop the joints allow, and a slack), with v_a the closing speed
@@ -40,6 +41,8 @@ double taskVelocity(const TaskContext& c, const Eigen::Ref<const Eigen::VectorXd
 /// brakingRate's smoother, projected rate applies while it stops the pair in time; alone, it let
 /// JVRC-1's wrist fall 2.3 mm below α when the pull re-engaged it. `g1` is ‖∇δ‖₁ of the row.
 constexpr double kPenetrationSlack = 1e-3;  // m
+/// How much deeper a pair already below its floor may go while its row stops it (m).
+constexpr double kBelowFloorStop = 5e-5;
 /// The scalar form's row lets go once V = 0 has held this long (s). Its regulation −(λ/2)√V
 /// (eq. 16) brings a pair held at α there from below, only asymptotically: 1e-16 m inside α
 /// after a few seconds. A perturbation in the last bits (in the distributed run, the occasional
@@ -47,20 +50,23 @@ constexpr double kPenetrationSlack = 1e-3;  // m
 /// there, the row was pushed straight back, and the two runs of one scenario parted by 1.4 cm.
 constexpr double kScalarLeaveConfirm = 0.05;
 constexpr double kScalarBlendDepth = 1e-3;  // m of √V
-double safeBrakingRate(double rate, double regulation, double offset, double assigned_closing,
-                       double distance, double activation, double g1, double max_acceleration,
-                       double dt) {
+double stoppingRate(double regulation, double offset, double assigned_closing, double distance,
+                    double activation, double g1, double max_acceleration, double dt) {
   const double v = -(regulation + offset);
-  if (v <= 0 || !(g1 > 0)) return rate;
+  if (v <= 0 || !(g1 > 0)) return 0.0;
   const double va = std::max(v, assigned_closing);
   const double floor =
       activation - (va * dt + va * va / (2.0 * max_acceleration * g1) + kPenetrationSlack);
-  const double room = distance - floor;
+  // A pair already below its floor (one that took its row inside α) is past the bound that
+  // braking keeps: it stops within kBelowFloorStop of where it is rather than in one cycle
+  // (the humanoid's two_contacts: pairs 7.6 mm inside α closing at 0.8 mm/s, on a level of
+  // σ = 0.003, where a one-cycle stop stepped q̇ by 0.115 rad/s).
+  const double room = distance < floor ? kBelowFloorStop : distance - floor;
   // The deceleration that stops the pair within `room` when each cycle travels at the speed it
   // starts with: v²/(2a) + v·dt/2 = room. It meets v/dt (a stop in one cycle) where room = v·dt;
   // v²/(2 room) met only half of it there, so the last cycle of a stop at the floor took twice
   // the braking step of the others (0.117 rad/s on the humanoid's head-gripper approach).
-  return std::max(rate, room > v * dt ? v * v / (2.0 * room - v * dt) : v / dt);
+  return room > v * dt ? v * v / (2.0 * room - v * dt) : v / dt;
 }
 
 }  // namespace
@@ -154,13 +160,16 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     const double regulation = -half_gain * root;
     scalar_.assign(0, taskVelocity(c, scalar_direction_), regulation);
     error_[0] = root;
+    const double stopping =
+        stoppingRate(-regulation, -scalar_.offset(0), scalar_.assignedVelocity(0), closest,
+                     its_activation,  // ṡ = d√V/dt > 0 closes
+                     scalar_direction_.lpNorm<1>(), settings_.max_acceleration, c.dt);
     const double rate =
-        safeBrakingRate(ConstraintRows::brakingRate(scalar_direction_, settings_.max_acceleration,
-                                                    c.level_singular),
-                        -regulation, -scalar_.offset(0), scalar_.assignedVelocity(0), closest,
-                        its_activation,  // ṡ = d√V/dt > 0 closes
-                        scalar_direction_.lpNorm<1>(), settings_.max_acceleration, c.dt);
-    reference_[0] = scalar_.reference(0, regulation, rate, c.dt);
+        std::max(ConstraintRows::brakingRate(scalar_direction_, settings_.max_acceleration,
+                                             c.level_singular),
+                 stopping);
+    reference_[0] =
+        scalar_.reference(0, regulation, rate, c.dt, c.level_singular > 0 ? stopping : rate);
     return;
   }
 
@@ -212,11 +221,13 @@ void CollisionTask::update(const TaskContext& c) noexcept {
     const double e = s->distance - (s->activation + hold);
     error_[r] = e;
     jacobian_.row(r) = g.transpose();
-    const double rate = safeBrakingRate(
-        ConstraintRows::brakingRate(g, settings_.max_acceleration, c.level_singular),
-        -half_gain * e, pairs_.offset(r), -pairs_.assignedVelocity(r), s->distance, s->activation,
-        g.lpNorm<1>(), settings_.max_acceleration, c.dt);
-    reference_[r] = pairs_.reference(r, -half_gain * e, rate, c.dt);
+    const double stopping =
+        stoppingRate(-half_gain * e, pairs_.offset(r), -pairs_.assignedVelocity(r), s->distance,
+                     s->activation, g.lpNorm<1>(), settings_.max_acceleration, c.dt);
+    const double rate = std::max(
+        ConstraintRows::brakingRate(g, settings_.max_acceleration, c.level_singular), stopping);
+    reference_[r] =
+        pairs_.reference(r, -half_gain * e, rate, c.dt, c.level_singular > 0 ? stopping : rate);
   }
 }
 

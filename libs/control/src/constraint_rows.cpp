@@ -16,7 +16,9 @@ ConstraintRows::ConstraintRows(int rows, int keys, double leave_confirm)
       offset_(static_cast<std::size_t>(rows), 0.0),
       assigned_velocity_(static_cast<std::size_t>(rows), 0.0),
       last_change_(static_cast<std::size_t>(rows), 0.0),
-      previous_change_(static_cast<std::size_t>(rows), 0.0) {}
+      previous_change_(static_cast<std::size_t>(rows), 0.0),
+      first_relaxation_(static_cast<std::size_t>(rows), kFirstRelaxationChecked),
+      first_kept_step_(static_cast<std::size_t>(rows), 0.0) {}
 
 bool ConstraintRows::update(std::uint32_t key, bool enter, bool leave, double time,
                             bool lost) noexcept {
@@ -80,17 +82,32 @@ void ConstraintRows::startRow(std::size_t row, std::uint32_t key, double velocit
   offset_[row] = velocity - regulation;
   assigned_velocity_[row] = velocity;
   last_change_[row] = previous_change_[row] = 0.0;
+  first_relaxation_[row] = kAssignmentCall;
 }
 
-double ConstraintRows::reference(int row, double regulation, double braking_rate,
-                                 double dt) noexcept {
-  double& offset = offset_[static_cast<std::size_t>(row)];
-  const double out = regulation + offset;
+double ConstraintRows::reference(int row, double regulation, double braking_rate, double dt,
+                                 double kept_rate) noexcept {
+  const auto r = static_cast<std::size_t>(row);
+  double& offset = offset_[r];
   const double step = braking_rate * dt;
+  previous_change_[r] = last_change_[r];
+  if (first_relaxation_[r] == kFirstRelaxationMade) {
+    // The relaxation the assignment call made is in this reference: no more than this call's
+    // rate allows, measured on the level that now holds the row, but at least its kept share.
+    const double first = last_change_[r];
+    const double allowed = std::max(step, first_kept_step_[r]);
+    if (std::abs(first) > allowed) {
+      const double kept = first > 0 ? allowed : -allowed;
+      offset -= first - kept;
+      previous_change_[r] = kept;
+    }
+  }
+  if (first_relaxation_[r] == kAssignmentCall) first_kept_step_[r] = kept_rate * dt;
+  if (first_relaxation_[r] != kFirstRelaxationChecked) --first_relaxation_[r];
+  const double out = regulation + offset;
   const double before = offset;
   offset = offset > step ? offset - step : (offset < -step ? offset + step : 0.0);
-  previous_change_[static_cast<std::size_t>(row)] = last_change_[static_cast<std::size_t>(row)];
-  last_change_[static_cast<std::size_t>(row)] = offset - before;
+  last_change_[r] = offset - before;
   return out;
 }
 

@@ -240,9 +240,8 @@ void JointLimitTask::update(const TaskContext& c) noexcept {
   const double regulation = -gain_ * norm;
   const double velocity = c.previous_command ? direction_.dot(*c.previous_command) : 0.0;
   row_.assign(0, velocity, regulation);
-  reference_[0] = row_.reference(
-      0, regulation, ConstraintRows::brakingRate(direction_, max_acceleration_, c.level_singular),
-      c.dt);
+  const double rate = ConstraintRows::brakingRate(direction_, max_acceleration_, c.level_singular);
+  reference_[0] = row_.reference(0, regulation, rate, c.dt, c.level_singular > 0 ? 0.0 : rate);
 }
 
 }  // namespace clearance::control

@@ -1056,5 +1056,113 @@ TEST(ConstraintRows, HoldOneCycleMovesTheBrakingBackByOneCycle) {
   EXPECT_NEAR(r3 - r4, kStep, 1e-15);
 }
 
+// The rate of a row's first relaxation is measured at its assignment, on the level as it was
+// before the row joined it; the next call caps that relaxation by its own rate, measured on the
+// level that holds the row (the humanoid's elbow joining two collision rows took the level's σ
+// from 0.48 to 0.048, and the first step at the old rate stepped the wrist roll by 0.21 rad/s).
+// What the assignment call's kept rate demanded stands, and a larger later rate changes nothing.
+TEST(ConstraintRows, TheFirstRelaxationTakesTheRateOfTheLevelThatHoldsTheRow) {
+  constexpr double kDt = 0.005;
+  auto assigned = [](control::ConstraintRows& rows) {
+    EXPECT_TRUE(rows.update(0, true, false, 0.0));
+    EXPECT_EQ(rows.assign(0, 1.0, 0.0), 0);
+  };
+  {  // the level's σ fell: the first step is the next call's
+    control::ConstraintRows rows(1, 1);
+    assigned(rows);
+    const double r0 = rows.reference(0, 0.0, 10.0, kDt);
+    EXPECT_EQ(r0, 1.0);  // the velocity the constraint has
+    const double r1 = rows.reference(0, 0.0, 1.0, kDt);
+    EXPECT_NEAR(r0 - r1, 1.0 * kDt, 1e-15);
+    // A stack change in that cycle takes back the capped step, not the assignment call's.
+    EXPECT_NEAR(rows.holdOneCycle(0), 1.0 * kDt, 1e-15);
+    const double r2 = rows.reference(0, 0.0, 1.0, kDt);
+    EXPECT_NEAR(r0 - r2, 1.0 * kDt, 1e-15);
+    EXPECT_NEAR(r2 - rows.reference(0, 0.0, 1.0, kDt), 1.0 * kDt, 1e-15);
+  }
+  {  // the share stopping in time demanded stands
+    control::ConstraintRows rows(1, 1);
+    assigned(rows);
+    const double r0 = rows.reference(0, 0.0, 10.0, kDt, 6.0);
+    const double r1 = rows.reference(0, 0.0, 1.0, kDt);
+    EXPECT_NEAR(r0 - r1, 6.0 * kDt, 1e-15);
+  }
+  {  // a larger rate at the next call does not enlarge the first step
+    control::ConstraintRows rows(1, 1);
+    assigned(rows);
+    const double r0 = rows.reference(0, 0.0, 2.0, kDt);
+    const double r1 = rows.reference(0, 0.0, 20.0, kDt);
+    EXPECT_NEAR(r0 - r1, 2.0 * kDt, 1e-15);
+    EXPECT_NEAR(r1 - rows.reference(0, 0.0, 20.0, kDt), 20.0 * kDt, 1e-15);
+  }
+  {  // a row re-assigned later is capped again; one that stays is not
+    control::ConstraintRows rows(1, 1);
+    assigned(rows);
+    rows.reference(0, 0.0, 1.0, kDt);
+    rows.reference(0, 0.0, 1.0, kDt);
+    const double r2 = rows.reference(0, 0.0, 10.0, kDt);
+    EXPECT_NEAR(r2 - rows.reference(0, 0.0, 0.5, kDt), 10.0 * kDt, 1e-15);
+  }
+}
+
+// A pair that takes its row below its braking floor (inside α already, as the pairs of
+// `two_contacts` do) is past the bound braking keeps: a slow approach there stops within
+// 0.05 mm of where it is, over a few cycles, instead of in one (a one-cycle stop of a 0.8 mm/s
+// approach on a level of σ = 0.003 stepped the humanoid's q̇ by 0.115 rad/s).
+TEST(ControllerDistances, ASlowApproachBelowTheFloorStopsOverSeveralCycles) {
+  const model::Model& m = humanoid();
+  const VectorXd q0 = stance(m);
+  ControllerSettings settings = settingsFor();
+  Controller c(m, settings, kPairCapacity);
+  const double activation = 0.032, start = 0.03;  // 2 mm inside α, below its floor
+  LinearDistance dist(m, q0, start, 23);
+  // A weak gradient: the row's own braking rate (q̈_max share × ‖∇δ‖) is small, so that the
+  // floor's demand, not the row's rate, would decide a one-cycle stop.
+  const VectorXd direction = dist.g;
+  dist.g *= 0.004;
+  // A posture pulling the pair in along the gradient, then the collision task above it.
+  VectorXd tangent = -0.8 * direction, target(m.nq);
+  model::integrate(m, q0, tangent, 1.0, target);
+  c.push(std::make_unique<control::PostureTask>("posture", m, std::vector<int>{}, 0.5, target), 1);
+  Sim sim{m, settings.dt, q0};
+  auto stepWith = [&] {
+    DistanceSample s = sampleAt(dist, sim.q, 4, activation);
+    ProximityInput p = sim.noDistances();
+    p.samples = &s;
+    p.count = 1;
+    sim.step(c, p);
+  };
+  for (int k = 0; k < 100; ++k)
+    stepWith();
+  double previous = dist.at(sim.q);
+  stepWith();
+  const double closing = (previous - dist.at(sim.q)) / settings.dt;
+  ASSERT_GT(closing, 5e-4);
+  ASSERT_LT(closing * settings.dt, 5e-5);  // slow enough to stop within the slack
+  control::CollisionTask::Settings cs;
+  cs.rows = 1;
+  c.push(std::make_unique<control::CollisionTask>("collision", m.nv, kPairCapacity, cs), 0);
+  previous = dist.at(sim.q);
+  const double at_push = previous;
+  double lowest = previous, largest_change = 0.0, last_rate = -closing;
+  int closing_cycles = 0;
+  for (int k = 0; k < 20; ++k) {
+    stepWith();
+    const double d = dist.at(sim.q), rate = (d - previous) / settings.dt;
+    largest_change = std::max(largest_change, std::abs(rate - last_rate));
+    closing_cycles += rate < 0 ? 1 : 0;
+    lowest = std::min(lowest, d);
+    previous = d;
+    last_rate = rate;
+  }
+  std::cout << "below the floor: closing at " << closing << " m/s, " << closing_cycles
+            << " cycles closing after the push, " << (at_push - lowest) * 1e3
+            << " mm deeper, largest change of the closing speed " << largest_change << " m/s\n";
+  EXPECT_GE(closing_cycles, 3);
+  EXPECT_LT(largest_change, 0.6 * closing);
+  EXPECT_LT(at_push - lowest, 5e-5 + 2 * closing * settings.dt);
+  EXPECT_GT(dist.at(sim.q), at_push);  // then the row lifts it toward α
+}
+
 }  // namespace
 }  // namespace clearance

@@ -390,6 +390,7 @@ TEST(SimCli, ProjectionRunsThatMeetTheStepBoundKeepIt) {
                                                       {"humanoid", "ball_obstacle"},
                                                       {"humanoid", "fault_resume"},
                                                       {"humanoid", "stuck"},
+                                                      {"humanoid", "two_contacts"},
                                                       {"jvrc1", "distance_head_gripper"},
                                                       {"jvrc1", "two_contacts"},
                                                       {"jvrc1", "walk"},

@@ -56,7 +56,21 @@ class ConstraintRows {
                double regulation) noexcept;
   /// This cycle's reference of a row: regulation + the activation offset, which then relaxes
   /// toward zero by `braking_rate · dt`.
-  double reference(int row, double regulation, double braking_rate, double dt) noexcept;
+  ///
+  /// A row's first relaxation is made at its assignment call with a rate measured on the level
+  /// before the row joined it (`level_singular` is the previous solve's σ), and a row that joins
+  /// a level can be what makes its σ small: the humanoid's elbow joining two collision rows took
+  /// the level's σ from 0.48 to 0.048, and at the old rate its first step relaxed 0.0104 of its
+  /// 0.0126 m/s offset in one cycle and stepped the wrist roll by 0.21 rad/s. So the next call
+  /// caps that first relaxation by its own rate, measured on the level that holds the row, but
+  /// never below `kept_rate · dt` of the assignment call: the share of its rate that must stand,
+  /// which is what stopping the constraint in time demands (capped, JVRC-1's wrist closing on
+  /// the hip at 0.65 m/s went 1.5 mm into it), or the whole rate when the level was empty and
+  /// the lone row's ‖j‖₂ stood in for σ (see brakingRate; capped there, a joint-limit row that
+  /// joined its level a cycle after a collision row braked for longer beside it, 0.114 rad/s on
+  /// JVRC-1's head-gripper approach against 0.0999).
+  double reference(int row, double regulation, double braking_rate, double dt,
+                   double kept_rate = 0.0) noexcept;
   /// Moves the row's braking back by one cycle: takes back the relaxation that this cycle's
   /// reference includes (the one the previous call applied), so that the row asks this cycle
   /// the task velocity it asked the last one. Returns the change to add to this cycle's
@@ -121,6 +135,13 @@ class ConstraintRows {
   std::vector<double> assigned_velocity_;            ///< by row
   /// By row: the change reference() made to the offset at its last call, and at the one before.
   std::vector<double> last_change_, previous_change_;
+  /// By row: where its first relaxation stands (reference()): the assignment call is next,
+  /// that call made it (to be capped at the next one), or it has been checked.
+  static constexpr unsigned char kFirstRelaxationChecked = 0, kFirstRelaxationMade = 1,
+                                 kAssignmentCall = 2;
+  std::vector<unsigned char> first_relaxation_;
+  /// By row: the share of its first relaxation that stands (reference(): kept_rate · dt).
+  std::vector<double> first_kept_step_;
   int overflow_ = 0;
   long long overflow_total_ = 0;
   Changes changes_;
