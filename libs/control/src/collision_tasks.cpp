@@ -28,13 +28,13 @@ double taskVelocity(const TaskContext& c, const Eigen::Ref<const Eigen::VectorXd
   return c.previous_command ? j.dot(*c.previous_command) : 0.0;
 }
 
-/// Safety over smoothness (the braking rate is the larger of brakingRate and this): a row whose
-/// reference still carries an approach (regulation +
-/// offset < 0 along ∇δ: the pair closes at v) brakes at least hard enough to stop it within the
-/// bound the controller promises below α: v_a·dt + v_a²/(2 q̈_max ‖∇δ‖₁) + kPenetrationSlack (a
-/// cycle's travel, the hardest stop the joints allow, and a slack), with v_a the closing speed
-/// when the pair took its row (or the current one, when faster); past that floor, the approach
-/// stops in one cycle. The floor is the one of the approach speed at α, fixed while the row
+/// Safety over smoothness (a row's braking rate is the larger of brakingRate and this one): a
+/// row whose reference still carries an approach (regulation + offset < 0 along ∇δ: the pair
+/// closes at v) brakes at least hard enough to stop it within the bound the controller promises
+/// below α: v_a·dt + v_a²/(2 q̈_max ‖∇δ‖₁) + kPenetrationSlack (a cycle's travel, the hardest stop
+/// the joints allow, and a slack), with v_a the closing speed when the pair took its row (or the
+/// current one, when faster); at that floor the approach stops in one cycle, and below it within
+/// kBelowFloorStop. The floor is the one of the approach speed at α, fixed while the row
 /// brakes: measured from the current, falling speed it rose as the pair slowed, and the rate
 /// that stops the pair in time escalated from 2.9 to 14 m/s² over four cycles (a 0.36 rad/s
 /// step on the humanoid's head-gripper approach).
@@ -168,8 +168,8 @@ void CollisionTask::update(const TaskContext& c) noexcept {
         std::max(ConstraintRows::brakingRate(scalar_direction_, settings_.max_acceleration,
                                              c.level_singular),
                  stopping);
-    reference_[0] =
-        scalar_.reference(0, regulation, rate, c.dt, c.level_singular > 0 ? stopping : rate);
+    reference_[0] = scalar_.reference(0, regulation, rate, c.dt,
+                                      ConstraintRows::keptRate(c.level_singular, rate, stopping));
     return;
   }
 
@@ -226,8 +226,8 @@ void CollisionTask::update(const TaskContext& c) noexcept {
                      s->activation, g.lpNorm<1>(), settings_.max_acceleration, c.dt);
     const double rate = std::max(
         ConstraintRows::brakingRate(g, settings_.max_acceleration, c.level_singular), stopping);
-    reference_[r] =
-        pairs_.reference(r, -half_gain * e, rate, c.dt, c.level_singular > 0 ? stopping : rate);
+    reference_[r] = pairs_.reference(r, -half_gain * e, rate, c.dt,
+                                     ConstraintRows::keptRate(c.level_singular, rate, stopping));
   }
 }
 

@@ -241,7 +241,9 @@ void JointLimitTask::update(const TaskContext& c) noexcept {
   const double velocity = c.previous_command ? direction_.dot(*c.previous_command) : 0.0;
   row_.assign(0, velocity, regulation);
   const double rate = ConstraintRows::brakingRate(direction_, max_acceleration_, c.level_singular);
-  reference_[0] = row_.reference(0, regulation, rate, c.dt, c.level_singular > 0 ? 0.0 : rate);
+  // No stopping share: a joint-limit row has no floor of its own (the joints stop at the limits).
+  reference_[0] = row_.reference(0, regulation, rate, c.dt,
+                                 ConstraintRows::keptRate(c.level_singular, rate, 0.0));
 }
 
 }  // namespace clearance::control

@@ -71,6 +71,12 @@ class ConstraintRows {
   /// JVRC-1's head-gripper approach against 0.0999).
   double reference(int row, double regulation, double braking_rate, double dt,
                    double kept_rate = 0.0) noexcept;
+  /// The kept rate of reference(): `stopping_rate` (the share of `braking_rate` that stopping
+  /// in time demands, 0 for none) on a level that had a σ, the whole `braking_rate` on one that
+  /// was empty (`level_singular` = 0).
+  static double keptRate(double level_singular, double braking_rate, double stopping_rate) {
+    return level_singular > 0 ? stopping_rate : braking_rate;
+  }
   /// Moves the row's braking back by one cycle: takes back the relaxation that this cycle's
   /// reference includes (the one the previous call applied), so that the row asks this cycle
   /// the task velocity it asked the last one. Returns the change to add to this cycle's
