@@ -335,7 +335,10 @@ void runSyntheticHumanoid(const std::vector<int>& cpus) {
     model::Data kinematics(m);
     proximity::ProximityData data(*setup.proximity);
     for (int cpu : cpus) {
-      if (!pinTo(cpu)) continue;
+      if (!pinTo(cpu)) {
+        std::printf("    CPU %d: could not pin the process there\n", cpu);
+        continue;
+      }
       std::vector<double> times;
       double exact = 0;
       for (int round = 0; round < 2; ++round) {  // the first round warms the caches
