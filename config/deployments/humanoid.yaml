@@ -52,7 +52,7 @@ proximity:
 control:
   rate_hz: 200                # the one source of dt
   lambda: 2.0                 # default task gain (1/s)
-  mu: 5.0                     # transition decay of eq. 7 (1/s), >= 2 lambda; mu x the plain jump <= q-ddot max
+  mu: 5.0                     # transition decay of eq. 7 (1/s), >= 2 lambda; slower where mu x the plain jump > 0.8 q-ddot max
   collision_gain: 10.0        # lambda of the self-collision task (1/s)
   collision_rows: 5           # N_c of eq. 18
   max_acceleration: 20.0      # q-ddot max (rad/s^2): the stop ramp's slope

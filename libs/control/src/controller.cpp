@@ -551,13 +551,15 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
       blend_level_ = blending_ ? std::min(blend_level_, pending_level_) : pending_level_;
       blending_ = true;
       blend_start_ = time_;
+      blend_mu_ = transitionDecay(settings_.mu, report_.plain_jump, settings_.max_acceleration);
+      report_.transition_decay = blend_mu_;
     }
     pending_ = Change::None;
     pending_level_ = std::numeric_limits<int>::max();
   } else {
     double decay = 0.0;
     if (blending_) {
-      decay = std::exp(-settings_.mu * (time_ - blend_start_));
+      decay = std::exp(-blend_mu_ * (time_ - blend_start_));
       if (decay < 1e-9) {
         blending_ = false;
         decay = 0.0;

@@ -336,7 +336,7 @@ SimResult Run::run() {
                                      : rep.rows_changed       ? "constraint row"
                                      : rep.data_changed       ? "task data"
                                                               : "resume",
-                                     rep.dq_jump, rep.plain_jump});
+                                     rep.dq_jump, rep.plain_jump, rep.transition_decay});
     pending_events_.clear();
     record(t, fresh);
     last_command_ = command;

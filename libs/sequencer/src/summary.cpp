@@ -43,9 +43,11 @@ std::string summaryJson(const SimResult& r, bool with_timing) {
     reached.push_back({{"name", name}, {"t", t}});
   out["steps_reached"] = reached;
   json transitions = json::array();
-  for (const auto& t : r.transitions)
-    transitions.push_back(
-        {{"t", t.t}, {"event", t.event}, {"dq_jump", t.dq_jump}, {"plain_jump", t.plain_jump}});
+  for (const auto& t : r.transitions) {
+    json e = {{"t", t.t}, {"event", t.event}, {"dq_jump", t.dq_jump}, {"plain_jump", t.plain_jump}};
+    if (t.decay > 0.0) e["decay"] = t.decay;  // only where the blend's μ is known (not over DDS)
+    transitions.push_back(e);
+  }
   out["transitions"] = transitions;
   out["saturations"] = r.saturations;
   out["limited_steps"] = r.limited_steps;

@@ -220,6 +220,57 @@ TEST(ControllerTransitions, PushMidMotionTaskTransitionIsSmoothPlainJumps) {
   EXPECT_LT(task.feet_drift, 1e-3);
 }
 
+TEST(ControllerTransitions, TransitionDecayKeepsTheFirstStepWithinTheAccelerationBound) {
+  // μ as configured while μ·jump fits q̈_max; slower beyond, down to kMinTransitionDecay.
+  EXPECT_EQ(control::transitionDecay(5.0, 1.0, 20.0), 5.0);
+  EXPECT_EQ(control::transitionDecay(5.0, 0.0, 20.0), 5.0);
+  EXPECT_NEAR(control::transitionDecay(5.0, 8.0, 20.0), control::kTransitionStepShare * 20.0 / 8.0,
+              1e-15);
+  EXPECT_EQ(control::transitionDecay(5.0, 1e6, 20.0), control::kMinTransitionDecay);
+  EXPECT_EQ(control::transitionDecay(0.2, 1e6, 20.0), 0.2);  // never faster than configured
+  for (const double jump : {0.5, 3.2, 4.0, 10.0, 15.4, 30.0}) {
+    const double mu = control::transitionDecay(5.0, jump, 20.0);
+    if (mu > control::kMinTransitionDecay) {
+      EXPECT_LE(mu * jump, 20.0 * (1 + 1e-12)) << jump;
+    }
+  }
+}
+
+// A push whose plain jump μ cannot shed within q̈_max (the straight-legged humanoid's CoM push
+// asks 15 rad/s): the transition decays more slowly, and every step stays within q̈_max·dt.
+TEST(ControllerTransitions, APushTooLargeForMuDecaysMoreSlowlyWithinTheBound) {
+  Scene scene(stance(humanoid()));
+  ControllerSettings settings = settingsFor(Transition::Task);
+  settings.mu = 20.0;  // sheds a plain jump of up to 0.8 rad/s within q̈_max
+  Controller c(scene.m, settings, kPairCapacity);
+  scene.standard(c);
+  Sim sim{scene.m, settings.dt, scene.q0};
+  for (int k = 0; k < 60; ++k)
+    sim.step(c);
+  VectorXd prev = c.command();
+  auto hand = scene.frame("right_hand", "r_wrist_link", control::kPositionAxes, 4.0,
+                          Eigen::Vector3d(0.20, -0.05, 0.20));
+  auto* hand_task = hand.get();
+  c.push(std::move(hand), 2);
+  sim.step(c);
+  ASSERT_TRUE(c.report().stack_changed);
+  const double plain = c.report().plain_jump, decay = c.report().transition_decay;
+  std::cout << "push: eq. 4 would jump " << plain << " rad/s; decay " << decay
+            << " 1/s (configured " << settings.mu << ")\n";
+  ASSERT_GT(plain * settings.mu, settings.max_acceleration) << "the push should be too large";
+  EXPECT_LT(decay, settings.mu);
+  EXPECT_NEAR(decay * plain, control::kTransitionStepShare * settings.max_acceleration, 1e-9);
+  double worst = inf(c.command() - prev);
+  prev = c.command();
+  for (int k = 0; k < 400; ++k) {
+    sim.step(c);
+    worst = std::max(worst, inf(c.command() - prev));
+    prev = c.command();
+  }
+  EXPECT_LE(worst, settings.max_acceleration * settings.dt);
+  EXPECT_LT(hand_task->errorNorm(), 0.01);
+}
+
 // ---------------------------------------------------------------------------------------------
 // (b) A removal mid-motion.
 
@@ -529,14 +580,16 @@ TEST(ControllerJointLimits, LimitTaskAboveFullRankPostureKeepsTheJointInside) {
               << "other joint's posture error " << run.other_error << "\n";
     EXPECT_LE(run.max_q, j.upper) << "κ " << kappa;
     // The row brakes the joint from its crossing speed at kBrakingShare · q̈_max (it is a unit
-    // row here): it overshoots the threshold by the braking distance, and no more.
+    // row here): it overshoots the threshold by the braking distance, the cycle in which the
+    // crossing is seen (the (N+1)·v·dt with N = 0) and 1 mm, and no more.
     const double braking =
         run.crossing_speed * run.crossing_speed /
         (2 * control::ConstraintRows::kBrakingShare * settingsFor().max_acceleration);
     std::cout << "    crossing at " << run.crossing_speed << " rad/s: overshoot "
               << run.max_q - threshold << ", braking distance " << braking << "\n";
     EXPECT_GT(run.crossing_speed, 0.1) << "κ " << kappa << ": the joint must cross moving";
-    EXPECT_LT(run.max_q, threshold + braking + 2e-3) << "κ " << kappa;
+    EXPECT_LT(run.max_q, threshold + run.crossing_speed * settingsFor().dt + braking + 1e-3)
+        << "κ " << kappa;
     // The posture still drives the other joints.
     EXPECT_LT(run.other_error, 1e-3) << "κ " << kappa;
   }

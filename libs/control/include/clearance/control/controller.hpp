@@ -16,9 +16,12 @@
 //   change, so q̇(τ⁻) and q̇_n(τ) agree on them) and of the constraint rows, re-projected every
 //   cycle at the current Jacobians: a blend frozen in joint space drifts into them as the robot
 //   moves (a push at level 3 made JVRC-1's support foot slip 2.3 mm over the blend's second).
+//   Each transition decays at μ = settings.mu, or slower when its plain jump is too large for μ
+//   to shed within q̈_max (transitionDecay()).
 // - Joint: the joint-space blend at every change.
 // - Plain: eq. 4 as is (the comparison run: q̇ jumps at every change).
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <limits>
@@ -105,6 +108,7 @@ struct StepReport {
   bool data_changed = false;        ///< ...because a task's data came or went (takeDataChange)
   double dq_jump = 0.0;             ///< ‖q̇ − q̇(τ⁻)‖∞ at this step's change
   double plain_jump = 0.0;          ///< what eq. 4 alone would have jumped
+  double transition_decay = 0.0;    ///< the started transition's μ (1/s), transitionDecay()
   double priority_violation = 0.0;  ///< largest ‖J_i · joint-space blend term‖ over the levels
   bool saturated = false;           ///< q̇ was scaled to the velocity limits
   bool acceleration_bound = false;  ///< hqp: an acceleration bound held q̇'s step this cycle
@@ -119,6 +123,25 @@ struct StepReport {
   SafetyState safety = SafetyState::Running;
   double solver_time_us = 0.0;
 };
+
+/// The share of q̈_max·dt that a transition's first step may take; the rest is left to the
+/// change of the new stack's own solution over the same step.
+inline constexpr double kTransitionStepShare = 0.8;
+/// The slowest decay a transition takes (1/s): below it a blend would outlast any scenario step.
+inline constexpr double kMinTransitionDecay = 0.5;
+
+/// The decay μ of the transition (eq. 7) that starts with a plain jump of `plain_jump` (rad/s,
+/// ‖q̇_new(τ) − q̇(τ⁻)‖∞). Eq. 7's first step is (1 − e^{−μ dt})·plain_jump ≤ μ·dt·plain_jump, so
+/// the configured μ keeps it within q̈_max·dt only while μ·plain_jump ≤ q̈_max. A larger jump (the
+/// default humanoid standing on straight legs, whose first CoM step asks 15 rad/s of the knees)
+/// decays at kTransitionStepShare·q̈_max / plain_jump instead, never below kMinTransitionDecay:
+/// the transition takes longer rather than stepping harder. Nothing is clipped; eq. 7 holds
+/// with this μ.
+inline double transitionDecay(double mu, double plain_jump, double max_acceleration) {
+  const double bound = kTransitionStepShare * max_acceleration;
+  if (!(plain_jump * mu > bound)) return mu;
+  return std::max(bound / plain_jump, std::min(mu, kMinTransitionDecay));
+}
 
 /// The stop ramp (s) a controller with these settings uses: settings.stop_ramp, lengthened to
 /// the fastest joint's velocity limit over q̈_max when that is longer (the ramp sheds at most
@@ -208,6 +231,7 @@ class Controller {
   int pending_level_ = std::numeric_limits<int>::max();
   int blend_level_ = 0;
   double blend_start_ = 0.0;
+  double blend_mu_ = 0.0;
   std::vector<Eigen::VectorXd> offsets_;  ///< eq. 7 term per entry (max rows each)
   Eigen::VectorXd joint_blend_;           ///< q̇(τ⁻) − q̇ at τ, joint-space part
   bool blending_ = false;

@@ -62,6 +62,7 @@ struct SimResult {
     double t = 0.0;
     std::string event;
     double dq_jump = 0.0, plain_jump = 0.0;
+    double decay = 0.0;  ///< the transition's μ (1/s), control::transitionDecay()
   };
   std::vector<TransitionEvent> transitions;
   long long saturations = 0, limited_steps = 0;
