@@ -85,7 +85,8 @@ Controller::Controller(const model::Model& model, ControllerSettings settings, i
       command_(Eigen::VectorXd::Zero(model.nv)),
       previous_(Eigen::VectorXd::Zero(model.nv)),
       nominal_(Eigen::VectorXd::Zero(model.nv)),
-      scratch_(Eigen::VectorXd::Zero(std::max(settings.max_rows, model.nv))) {
+      scratch_(Eigen::VectorXd::Zero(std::max(settings.max_rows, model.nv))),
+      stack_previous_(Eigen::VectorXd::Zero(model.nv)) {
   if (!(settings.dt > 0)) throw std::invalid_argument("controller: dt must be positive");
   if (settings.staleness_states < 3)
     throw std::invalid_argument("controller: staleness bound must be at least 3 states");
@@ -447,7 +448,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     }
     report_.fault = fault;
     report_.safety = safety_;
-    previous_ = command_;
+    previous_ = stack_previous_ = command_;
     time_ += settings_.dt;
     return command_;
   }
@@ -472,7 +473,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
   context.sample_count = corrected_count_;
   context.dt = settings_.dt;
   context.time = time_;
-  context.previous_command = &previous_;
+  context.previous_command = &stack_previous_;
   ConstraintRows::Changes rows;
   int rows_level = std::numeric_limits<int>::max();
   Change data_change = Change::None;
@@ -510,6 +511,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
 
   const auto t0 = Clock::now();
   if (pending_ != Change::None) {
+    const double carried_blend = blending_ ? blend_term_.lpNorm<Eigen::Infinity>() : 0.0;
     if (joint_bounds_) setJointBounds(blend_term_.setZero());
     // This cycle outputs q̇(τ⁻): the constraint rows' braking waits for the next one rather
     // than coming out there twice (ConstraintRows::holdOneCycle).
@@ -526,15 +528,22 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
       blending_ = false;
     } else {
       if (settings_.transition == Transition::Task && pending_ == Change::Update) {
-        // Eq. 7: each task starts from the task velocity it had, ė(τ) = J q̇(τ⁻).
+        // Eq. 7: each task starts from the task velocity it had, ė(τ) = J q̇(τ⁻), with q̇(τ⁻)
+        // the stack's velocity before the uniform velocity scaling: the scaling is applied again
+        // to what the transition gives, and the scaled one would carry the last cycle's scale
+        // into the references. A walking foot then lagged its pattern (which waits for the
+        // robot by the scale) by (1 − scale)·ṙ a cycle: 4.1 mm on JVRC-1's grasp_walk, 0.73 now.
         for (std::size_t i = 0; i < entries_.size(); ++i) {
           const Task& t = *entries_[i].task;
           const int m = t.rows();
-          if (t.keepsOwnContinuity()) {
+          // The levels above the change keep their own references: their solution is the one
+          // they had, and the term would freeze one cycle's change of a feed-forward reference
+          // (a walking foot accelerating at 6 m/s² lost 0.03 m/s, then μ⁻¹ of it in lag).
+          if (t.keepsOwnContinuity() || entries_[i].level < pending_level_) {
             offsets_[i].head(m).setZero();
             continue;
           }
-          offsets_[i].head(m).noalias() = t.jacobian() * previous_;
+          offsets_[i].head(m).noalias() = t.jacobian() * stack_previous_;
           offsets_[i].head(m) -= t.reference();
         }
         assemble(1.0);
@@ -545,10 +554,14 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
           offsets_[i].setZero();
         command_ = nominal_;
       }
-      joint_blend_ = previous_ - command_;
-      command_ = previous_;
-      // A blend still running holds only the levels above its own start.
-      blend_level_ = blending_ ? std::min(blend_level_, pending_level_) : pending_level_;
+      joint_blend_ = stack_previous_ - command_;
+      command_ = stack_previous_;
+      // A blend still running holds only the levels above its own start, until its term is
+      // negligible: the initial push's blend ran 4 s at μ = 5 (to e^{−μt} < 1e-9), and every
+      // change within them released the feet and the CoM to the joint-space term (JVRC-1's
+      // grasp_walk: the swing foot 8 mm off its pattern, the support foot 4 mm).
+      const bool carries = blending_ && carried_blend > kNegligibleBlend;
+      blend_level_ = carries ? std::min(blend_level_, pending_level_) : pending_level_;
       blending_ = true;
       blend_start_ = time_;
       blend_mu_ = transitionDecay(settings_.mu, report_.plain_jump, settings_.max_acceleration);
@@ -605,6 +618,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     report_.acceleration_bound = true;
     ++acceleration_bound_steps_;
   }
+  stack_previous_ = command_;
   if (scale < 1.0) {
     command_ *= scale;
     ++saturations_;
@@ -620,6 +634,7 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
     ramp_start_ = time_;
     rampDown();
     report_.fault = Fault::OutputInvalid;
+    stack_previous_ = command_;
   }
   if (report_.stack_changed) report_.dq_jump = (command_ - previous_).lpNorm<Eigen::Infinity>();
   report_.safety = safety_;

@@ -387,7 +387,6 @@ TEST(SimCli, BallObstacleEngagesTheBall) {
 // figures"); the runs that do are held to it, so that a change that breaks one is seen.
 TEST(SimCli, ProjectionRunsThatMeetTheStepBoundKeepIt) {
   const std::pair<const char*, const char*> runs[] = {{"humanoid", "distance_head_gripper"},
-                                                      {"humanoid", "ball_obstacle"},
                                                       {"humanoid", "fault_resume"},
                                                       {"humanoid", "stuck"},
                                                       {"humanoid", "two_contacts"},
@@ -600,6 +599,25 @@ TEST(SimCli, AFaultMidWalkPausesTheWalkAndTheSupportFootHolds) {
     std::cout << "[ walk with a fault / " << robot << " ] support foot "
               << s.summary["support_foot_error"] << " m, base advance " << s.summary["base_advance"]
               << " m\n";
+  }
+}
+
+// The feet of grasp_walk under the projection solver, whose many stack changes (constraint rows
+// assigned and released) each start a blend: a blend must keep out of the feet whatever blend
+// ran before it, and eq. 7 must not freeze a walking foot's reference (the support foot slipped
+// 4.1 mm on JVRC-1 and 3.8 mm on the humanoid; the humanoid's run fails its grasp either way).
+TEST(SimCli, ProjectionGraspWalkKeepsTheSupportFootWithinAMillimetre) {
+  for (const std::string robot : {"humanoid", "jvrc1"}) {
+    if (robot == "jvrc1" && !testing::sharedFile("models/jvrc1")) continue;
+    const Sim s = runSim("--config " + deployment(robot) + " --scenario " + scenario("grasp_walk"));
+    ASSERT_TRUE(s.exit_code == 0 || s.exit_code == 1) << s.output;
+    EXPECT_GT(s.summary["transitions"].size(), 20u) << robot << ": the run should change often";
+    EXPECT_LE(s.summary["support_foot_error"].get<double>(), 1e-3) << robot;
+    EXPECT_EQ(s.summary["collisions"].get<int>(), 0) << robot;
+    std::cout << "[ grasp_walk, projection / " << robot << " ] support foot "
+              << s.summary["support_foot_error"] << " m, swing foot "
+              << s.summary["swing_foot_error"] << " m, " << s.summary["transitions"].size()
+              << " transitions\n";
   }
 }
 

@@ -130,6 +130,11 @@ inline constexpr double kTransitionStepShare = 0.8;
 /// The slowest decay a transition takes (1/s): below it a blend would outlast any scenario step.
 inline constexpr double kMinTransitionDecay = 0.5;
 
+/// A running blend whose joint-space term (∞-norm, rad/s) is below this no longer makes a new
+/// change keep the levels it kept: a thousandth of the default q̈_max·dt, so that releasing them
+/// moves their task velocities by no more.
+inline constexpr double kNegligibleBlend = 1e-4;
+
 /// The decay μ of the transition (eq. 7) that starts with a plain jump of `plain_jump` (rad/s,
 /// ‖q̇_new(τ) − q̇(τ⁻)‖∞). Eq. 7's first step is (1 − e^{−μ dt})·plain_jump ≤ μ·dt·plain_jump, so
 /// the configured μ keeps it within q̈_max·dt only while μ·plain_jump ≤ q̈_max. A larger jump (the
@@ -279,6 +284,9 @@ class Controller {
   bool have_state_ = false;
 
   Eigen::VectorXd command_, previous_, nominal_, scratch_;
+  /// The previous cycle's q̇ before the uniform velocity scaling: the stack's own velocity, which
+  /// transitions and constraint rows continue (the scaling is applied again to what they give).
+  Eigen::VectorXd stack_previous_;
   StepReport report_;
   double time_ = 0.0;
   long long saturations_ = 0, limited_steps_ = 0;

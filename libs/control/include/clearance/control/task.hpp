@@ -27,7 +27,8 @@ struct TaskContext {
   int sample_count = 0;
   double dt = 0.0;
   double time = 0.0;  ///< controller clock (s)
-  /// The command of the previous cycle (q̇(τ⁻)), for tasks that keep their own continuity.
+  /// The stack's q̇ of the previous cycle (q̇(τ⁻)) before the uniform velocity scaling, for tasks
+  /// that keep their own continuity: the scaling is applied again to what they ask.
   const Eigen::VectorXd* previous_command = nullptr;
   /// The smallest singular value of J_i P_{i-1} of this task's level in the previous cycle (0:
   /// unknown). A row's task velocity ṡ changes q̇ by up to |Δṡ| / σ: the braking rate of
