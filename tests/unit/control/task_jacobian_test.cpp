@@ -184,5 +184,52 @@ TEST(GazeTask, ErrorNormIsTheAngleToTheTarget) {
   }
 }
 
+// The joint-limit row turns when a second joint crosses its threshold; its reference must go
+// on from the velocity the joints have along the new direction (less the braking of one cycle),
+// not from the old direction's: that stopped the entering joint within a few cycles.
+TEST(JointLimitTask, ATurningRowContinuesTheVelocityAlongItsNewDirection) {
+  const model::Model& m = humanoid();
+  model::Data d(m);
+  const double margin = 0.1, q_ddot_max = 20.0, dt = 0.005;
+  control::JointLimitTask t("limits", m, 0.5, margin, q_ddot_max);
+  const model::Joint& a = m.joints[static_cast<std::size_t>(m.jointIndex("r_elbow_joint"))];
+  const model::Joint& b = m.joints[static_cast<std::size_t>(m.jointIndex("l_elbow_joint"))];
+  const auto threshold = [&](const model::Joint& j) {
+    return j.upper - margin * (j.upper - j.lower);
+  };
+  Eigen::VectorXd q = m.neutralConfiguration();
+  for (const model::Joint& j : m.joints)  // every joint mid-range, inside its thresholds
+    if (j.q_index >= 0 && j.type != model::JointType::Floating && std::isfinite(j.lower) &&
+        std::isfinite(j.upper))
+      q[j.q_index] = 0.5 * (j.lower + j.upper);
+  q[a.q_index] = threshold(a) + 0.05;  // past its threshold: the row is on along e_a
+  q[b.q_index] = threshold(b) - 0.001;
+  Eigen::VectorXd previous = Eigen::VectorXd::Zero(m.nv);
+  previous[b.v_index] = 1.0;  // b runs toward its limit at 1 rad/s
+  control::TaskContext c;
+  c.model = &m;
+  c.kinematics = &d;
+  c.q = &q;
+  c.dt = dt;
+  c.previous_command = &previous;
+  c.level_singular = 1.0;
+  model::forwardKinematics(m, d, q);
+  t.update(c);
+  ASSERT_EQ(t.activeJoints(), 1);
+  EXPECT_NEAR(t.jacobian()(0, b.v_index), 0.0, 1e-15);
+  // Next cycle: b has crossed by as much as a is past, so the row points halfway between them.
+  q[b.q_index] = threshold(b) + 0.05 * (b.upper - b.lower) / (a.upper - a.lower);
+  c.time += dt;
+  model::forwardKinematics(m, d, q);
+  t.update(c);
+  ASSERT_EQ(t.activeJoints(), 2);
+  const double along = t.jacobian().row(0).dot(previous);  // the joints' velocity along n
+  std::cout << "n_b " << t.jacobian()(0, b.v_index) << ", velocity along n " << along
+            << ", reference " << t.reference()[0] << "\n";
+  EXPECT_GT(along, 0.5);
+  // The reference moves from `along` by no more than one cycle's braking, at most q̈_max·dt.
+  EXPECT_LE(std::abs(t.reference()[0] - along), q_ddot_max * dt);
+}
+
 }  // namespace
 }  // namespace clearance

@@ -387,6 +387,8 @@ TEST(SimCli, BallObstacleEngagesTheBall) {
 // figures"); the runs that do are held to it, so that a change that breaks one is seen.
 TEST(SimCli, ProjectionRunsThatMeetTheStepBoundKeepIt) {
   const std::pair<const char*, const char*> runs[] = {{"humanoid", "distance_head_gripper"},
+                                                      {"humanoid", "ball_obstacle"},
+                                                      {"humanoid", "walk"},
                                                       {"humanoid", "fault_resume"},
                                                       {"humanoid", "stuck"},
                                                       {"humanoid", "two_contacts"},

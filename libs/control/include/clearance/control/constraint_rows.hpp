@@ -87,6 +87,10 @@ class ConstraintRows {
   void holdUsedRows(Eigen::Ref<Eigen::VectorXd> references) noexcept;
   /// The activation offset a row still carries (task velocity units).
   double offset(int row) const { return offset_[static_cast<std::size_t>(row)]; }
+  /// Adds `change` to the offset a row carries: a row whose direction turned (the joint-limit
+  /// row, as joints enter and leave its gradient) re-bases it on the task velocity the joints
+  /// have along the new direction, which its braking then relaxes as before.
+  void rebase(int row, double change) noexcept { offset_[static_cast<std::size_t>(row)] += change; }
   /// The task velocity the row's pair had when it took the row (assign, handOver).
   double assignedVelocity(int row) const {
     return assigned_velocity_[static_cast<std::size_t>(row)];

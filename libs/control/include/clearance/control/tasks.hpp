@@ -125,7 +125,8 @@ class GazeTask final : public Task {
 /// the head: the left elbow's step grew 1.3× a cycle to 0.24 rad/s). Below kDirectionBlendGradient
 /// of ‖∇V‖ the row moves toward the fresh direction by ‖∇V‖/kDirectionBlendGradient of the way
 /// per cycle; above it, and at each activation (one joint entering: n = ±e_i, exact), n is the
-/// fresh direction.
+/// fresh direction. When n turns, the row's offset is re-based by (n − n_prev)·q̇(τ⁻), so that
+/// its reference continues the velocity the joints have along the new n (ConstraintRows::rebase).
 class JointLimitTask final : public Task {
  public:
   static constexpr double kDirectionBlendGradient = 0.005;  ///< ‖∇V‖ (rad/rad: 0.7° on 2.5 rad)
@@ -147,9 +148,10 @@ class JointLimitTask final : public Task {
   std::vector<Bound> bounds_;
   double max_acceleration_;
   ConstraintRows row_;
-  Eigen::VectorXd gradient_;   ///< ∇V over nv
-  Eigen::VectorXd direction_;  ///< n, the last nonzero ∇V/‖∇V‖
-  double potential_ = 0.0;     ///< V
+  Eigen::VectorXd gradient_;       ///< ∇V over nv
+  Eigen::VectorXd direction_;      ///< n, the last nonzero ∇V/‖∇V‖
+  Eigen::VectorXd old_direction_;  ///< n of the previous cycle
+  double potential_ = 0.0;         ///< V
   int active_ = 0;
   bool had_row_ = false;  ///< the row was on in the previous cycle (its direction is current)
 };
