@@ -532,7 +532,8 @@ const Eigen::VectorXd& Controller::step(const StateInput& state,
         // the stack's velocity before the uniform velocity scaling: the scaling is applied again
         // to what the transition gives, and the scaled one would carry the last cycle's scale
         // into the references. A walking foot then lagged its pattern (which waits for the
-        // robot by the scale) by (1 − scale)·ṙ a cycle: 4.1 mm on JVRC-1's grasp_walk, 0.73 now.
+        // robot by the scale) by (1 − scale)·ṙ a cycle (JVRC-1's grasp_walk: its support foot
+        // slipped 4.1 mm; 0.23 mm with this and the two rules below).
         for (std::size_t i = 0; i < entries_.size(); ++i) {
           const Task& t = *entries_[i].task;
           const int m = t.rows();
