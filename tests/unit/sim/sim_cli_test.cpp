@@ -389,6 +389,7 @@ TEST(SimCli, ProjectionRunsThatMeetTheStepBoundKeepIt) {
   const std::pair<const char*, const char*> runs[] = {{"humanoid", "distance_head_gripper"},
                                                       {"humanoid", "ball_obstacle"},
                                                       {"humanoid", "walk"},
+                                                      {"humanoid", "arm_leg"},
                                                       {"humanoid", "fault_resume"},
                                                       {"humanoid", "stuck"},
                                                       {"humanoid", "two_contacts"},
