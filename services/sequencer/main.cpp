@@ -183,7 +183,21 @@ int run(const ct::ServiceArgs& args) {
   // A reader that joins later (a restarted proximity) gets the world from world_out's
   // transient-local history. An app's obstacle is in that history once this loop has read it:
   // `pub obstacle` waits for this writer's echo before it exits.
+  int world_readers = world_out.matchedTotal();
   while (!ct::stopRequested()) {
+    // Belt and braces for the transient-local history: a proximity restarted after kill -9
+    // still came up without an app's obstacle in 1 run of 10 (3 of 8 under load; cause in Fast
+    // DDS 2.9 not found), so the world is written again whenever a reader joins, counted by the
+    // matches ever made (the killed reader's lease can expire between two looks at the current
+    // count). Rewriting an unchanged keyed sample changes nothing for a reader that has it.
+    if (const int readers = world_out.matchedTotal(); readers > world_readers) {
+      for (const auto& [name, o] : world) {
+        msg::Obstacle m;
+        ct::toMessage(o, m);
+        world_out.write(m);
+      }
+      world_readers = readers;
+    }
     const bool got_state = states.waitForData(std::chrono::milliseconds(50));
     while (healths.take(h)) {
       const std::string s = h.state().to_string();

@@ -1,3 +1,5 @@
+#include <atomic>
+
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 
@@ -17,6 +19,7 @@ class WriterListener : public dds::DataWriterListener {
  public:
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
     matched.set(s.current_count);
+    total.store(s.total_count);
   }
   void on_offered_incompatible_qos(dds::DataWriter*,
                                    const dds::OfferedIncompatibleQosStatus& s) override {
@@ -28,6 +31,7 @@ class WriterListener : public dds::DataWriterListener {
   }
 
   MatchCount matched;
+  std::atomic<int> total{0};  ///< matches ever made (PublicationMatchedStatus::total_count)
   EventCounts counts;
 };
 
@@ -85,6 +89,10 @@ bool WriterCore::waitForAcknowledgments(std::chrono::nanoseconds timeout) {
 
 int WriterCore::matched() const {
   return impl_->listener.matched.get();
+}
+
+int WriterCore::matchedTotal() const {
+  return impl_->listener.total.load();
 }
 
 bool WriterCore::waitForMatch(int count, std::chrono::nanoseconds timeout) const {

@@ -44,6 +44,8 @@ class Writer {
   }
   /// Readers currently matched.
   int matched() const { return core_.matched(); }
+  /// Readers ever matched (a reader that left and one that joined count twice).
+  int matchedTotal() const { return core_.matchedTotal(); }
   /// Waits until at least `count` readers are matched; false on timeout.
   bool waitForMatch(int count, std::chrono::nanoseconds timeout) const {
     return core_.waitForMatch(count, timeout);

@@ -36,6 +36,7 @@ class WriterCore {
   bool dispose(const void* sample);
   bool waitForAcknowledgments(std::chrono::nanoseconds timeout);
   int matched() const;
+  int matchedTotal() const;
   bool waitForMatch(int count, std::chrono::nanoseconds timeout) const;
   std::uint64_t incompatibleQos() const;
   std::uint64_t deadlinesMissed() const;
