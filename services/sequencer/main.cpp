@@ -125,10 +125,13 @@ int run(const ct::ServiceArgs& args) {
     c.apply_at_state_seq(at);
     task_writer.write(c);
   };
-  const auto publishObstacle = [&](const clearance::config::ObstacleConfig& o) {
+  const auto writeObstacle = [&](const clearance::config::ObstacleConfig& o) {
     msg::Obstacle m;
     ct::toMessage(o, m);
     world_out.write(m);
+  };
+  const auto publishObstacle = [&](const clearance::config::ObstacleConfig& o) {
+    writeObstacle(o);
     world[o.name] = o;
   };
   const auto apply = [&](const cs::Action& a, double t) {
@@ -191,11 +194,8 @@ int run(const ct::ServiceArgs& args) {
     // matches ever made (the killed reader's lease can expire between two looks at the current
     // count). Rewriting an unchanged keyed sample changes nothing for a reader that has it.
     if (const int readers = world_out.matchedTotal(); readers > world_readers) {
-      for (const auto& [name, o] : world) {
-        msg::Obstacle m;
-        ct::toMessage(o, m);
-        world_out.write(m);
-      }
+      for (const auto& [name, o] : world)
+        writeObstacle(o);
       world_readers = readers;
     }
     const bool got_state = states.waitForData(std::chrono::milliseconds(50));

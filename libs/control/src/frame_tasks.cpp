@@ -190,8 +190,7 @@ JointLimitTask::JointLimitTask(std::string name, const model::Model& model, doub
       max_acceleration_(max_acceleration),
       row_(1, 1),
       gradient_(Eigen::VectorXd::Zero(model.nv)),
-      direction_(Eigen::VectorXd::Zero(model.nv)),
-      old_direction_(Eigen::VectorXd::Zero(model.nv)) {
+      direction_(Eigen::VectorXd::Zero(model.nv)) {
   for (const model::Joint& j : model.joints) {
     if (j.v_index < 0 || j.type == model::JointType::Floating) continue;
     if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.upper > j.lower)) continue;
@@ -225,8 +224,9 @@ void JointLimitTask::update(const TaskContext& c) noexcept {
     had_row_ = false;
     return;
   }
+  // The joints' velocity along the row's direction before it turns (for the re-basing below).
   const bool rebase = had_row_ && c.previous_command != nullptr;
-  if (rebase) old_direction_ = direction_;
+  const double along_before = rebase ? direction_.dot(*c.previous_command) : 0.0;
   if (norm > 0.0) {
     // The direction blend near ∇V = 0 (class comment). A kept direction that no longer descends
     // V (the active set changed sign) gives way to the fresh one.
@@ -248,7 +248,7 @@ void JointLimitTask::update(const TaskContext& c) noexcept {
   // its new direction, which its braking then relaxes: held at the old one, the row stopped the
   // joint that entered within a few cycles (the humanoid's walk: the stance hip pitch, entering
   // at 0.6 rad/s, braked to 0.19 in four cycles, steps of 0.14 rad/s).
-  if (rebase && kept) row_.rebase(0, (direction_ - old_direction_).dot(*c.previous_command));
+  if (rebase && kept) row_.rebase(0, velocity - along_before);
   const double rate = ConstraintRows::brakingRate(direction_, max_acceleration_, c.level_singular);
   // No stopping share: a joint-limit row has no floor of its own (the joints stop at the limits).
   reference_[0] = row_.reference(0, regulation, rate, c.dt,

@@ -54,16 +54,6 @@ VectorXd stance(const model::Model& m) {
   return q;
 }
 
-/// Every joint at the middle of its limits (inside every joint-limit threshold).
-VectorXd midRange(const model::Model& m) {
-  VectorXd q = m.neutralConfiguration();
-  for (const model::Joint& j : m.joints)
-    if (j.q_index >= 0 && j.type != model::JointType::Floating && std::isfinite(j.lower) &&
-        std::isfinite(j.upper))
-      q[j.q_index] = 0.5 * (j.lower + j.upper);
-  return q;
-}
-
 ControllerSettings settingsFor(Transition transition = Transition::Task) {
   ControllerSettings s;
   s.max_rows = 40;  // the humanoid's full posture has nv − 6 rows

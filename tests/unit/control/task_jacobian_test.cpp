@@ -197,11 +197,7 @@ TEST(JointLimitTask, ATurningRowContinuesTheVelocityAlongItsNewDirection) {
   const auto threshold = [&](const model::Joint& j) {
     return j.upper - margin * (j.upper - j.lower);
   };
-  Eigen::VectorXd q = m.neutralConfiguration();
-  for (const model::Joint& j : m.joints)  // every joint mid-range, inside its thresholds
-    if (j.q_index >= 0 && j.type != model::JointType::Floating && std::isfinite(j.lower) &&
-        std::isfinite(j.upper))
-      q[j.q_index] = 0.5 * (j.lower + j.upper);
+  Eigen::VectorXd q = midRange(m);     // inside every threshold
   q[a.q_index] = threshold(a) + 0.05;  // past its threshold: the row is on along e_a
   q[b.q_index] = threshold(b) - 0.001;
   Eigen::VectorXd previous = Eigen::VectorXd::Zero(m.nv);

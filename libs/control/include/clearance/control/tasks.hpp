@@ -148,10 +148,9 @@ class JointLimitTask final : public Task {
   std::vector<Bound> bounds_;
   double max_acceleration_;
   ConstraintRows row_;
-  Eigen::VectorXd gradient_;       ///< ∇V over nv
-  Eigen::VectorXd direction_;      ///< n, the last nonzero ∇V/‖∇V‖
-  Eigen::VectorXd old_direction_;  ///< n of the previous cycle
-  double potential_ = 0.0;         ///< V
+  Eigen::VectorXd gradient_;   ///< ∇V over nv
+  Eigen::VectorXd direction_;  ///< n, the last nonzero ∇V/‖∇V‖
+  double potential_ = 0.0;     ///< V
   int active_ = 0;
   bool had_row_ = false;  ///< the row was on in the previous cycle (its direction is current)
 };
